@@ -1,0 +1,46 @@
+cmake_minimum_required(VERSION 3.25)
+project(hfdem VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+
+# Warnings as errors in CI (CI=true in the environment) or when asked for.
+if(DEFINED ENV{CI})
+  set(_werror_default ON)
+else()
+  set(_werror_default OFF)
+endif()
+option(HFDEM_WERROR "Treat warnings as errors" ${_werror_default})
+option(HFDEM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(HFDEM_OPENMP "Parallel loops with OpenMP" ON)
+
+add_library(hfdem_warnings INTERFACE)
+target_compile_options(hfdem_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion
+  -Wno-restrict)  # GCC 12 false positive in std::string (GCC bug 105329)
+if(HFDEM_WERROR)
+  target_compile_options(hfdem_warnings INTERFACE -Werror)
+endif()
+if(HFDEM_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(yaml-cpp REQUIRED)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(GTest REQUIRED)
+if(HFDEM_OPENMP)
+  find_package(OpenMP)
+endif()
+
+add_subdirectory(src)
+add_subdirectory(bench)
+
+enable_testing()
+add_subdirectory(tests)

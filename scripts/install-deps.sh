@@ -1,0 +1,25 @@
+#!/usr/bin/env bash
+# Installs the Debian 12 packages hfdem needs to build, test and plot.
+# Each package and why it is there:
+#   build-essential cmake      compiler and build system
+#   libyaml-cpp-dev            case-file parser (YAML with line/column marks)
+#   libeigen3-dev              sparse matrices and the flow solver (SimplicialLDLT / CG)
+#   libcli11-dev               command-line parser of the hfdem app
+#   nlohmann-json3-dev         summary.json and benchmark JSON
+#   libgtest-dev libgmock-dev  test framework (GoogleTest through CTest)
+#   python3-matplotlib python3-numpy   figures (hfdem plot)
+#   python3-vtk9               reads our VTK files back in the output tests
+set -euo pipefail
+PKGS=(build-essential cmake libyaml-cpp-dev libeigen3-dev libcli11-dev nlohmann-json3-dev
+      libgtest-dev libgmock-dev python3-matplotlib python3-numpy python3-vtk9)
+missing=()
+for p in "${PKGS[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -eq 0 ]; then exit 0; fi
+echo "install-deps: installing ${missing[*]}"
+SUDO=""
+if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
+export DEBIAN_FRONTEND=noninteractive
+$SUDO apt-get update -qq
+$SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null

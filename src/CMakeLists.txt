@@ -1,0 +1,34 @@
+# Libraries follow the modules of a time step (see docs/ARCHITECTURE.md);
+# dependencies point one way: base <- flow <- engine <- app.
+#   hfdem_base : core/ (vectors, errors, units) and the case-file reader
+#   hfdem_flow : fractures/ and flow/ (stands alone: no particles needed),
+#                with io/flow_* (their case-file section and outputs)
+#   hfdem_lib  : particles, neighbour search, laws, integration, boundaries,
+#                coupling, the rest of io/ and the simulation driver
+#   hfdem      : the command-line app (app/) and the benchmarks (bench/)
+file(GLOB HFDEM_BASE_SOURCES CONFIGURE_DEPENDS core/*.cpp io/case_reader.cpp)
+add_library(hfdem_base STATIC ${HFDEM_BASE_SOURCES})
+target_include_directories(hfdem_base PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(hfdem_base PUBLIC HFDEM_VERSION="${PROJECT_VERSION}"
+  HFDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(hfdem_base PUBLIC yaml-cpp nlohmann_json::nlohmann_json PRIVATE hfdem_warnings)
+if(OpenMP_CXX_FOUND)
+  target_link_libraries(hfdem_base PUBLIC OpenMP::OpenMP_CXX)
+endif()
+
+file(GLOB HFDEM_FLOW_SOURCES CONFIGURE_DEPENDS fractures/*.cpp flow/*.cpp io/flow_*.cpp)
+add_library(hfdem_flow STATIC ${HFDEM_FLOW_SOURCES})
+target_link_libraries(hfdem_flow PUBLIC hfdem_base Eigen3::Eigen PRIVATE hfdem_warnings)
+
+file(GLOB HFDEM_SOURCES CONFIGURE_DEPENDS
+  particles/*.cpp neighbor/*.cpp contact/*.cpp bond/*.cpp integrate/*.cpp
+  boundary/*.cpp coupling/*.cpp sim/*.cpp io/*.cpp)
+list(FILTER HFDEM_SOURCES EXCLUDE REGEX "io/(case_reader|flow_[^/]*)\\.cpp$")
+add_library(hfdem_lib STATIC ${HFDEM_SOURCES})
+target_link_libraries(hfdem_lib PUBLIC hfdem_flow PRIVATE hfdem_warnings)
+
+file(GLOB HFDEM_APP_SOURCES CONFIGURE_DEPENDS app/*.cpp ${PROJECT_SOURCE_DIR}/bench/bench_*.cpp)
+add_executable(hfdem ${HFDEM_APP_SOURCES})
+target_include_directories(hfdem PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(hfdem PRIVATE hfdem_lib CLI11::CLI11 hfdem_warnings)
+set_target_properties(hfdem PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

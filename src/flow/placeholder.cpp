@@ -1,0 +1,1 @@
+// placeholder until the flow module lands (delete when flow/*.cpp exist)

@@ -1,0 +1,272 @@
+#include "io/case_reader.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <functional>
+#include <sstream>
+
+namespace hfdem {
+
+namespace {
+SourceMark mark_of(const std::string& file, const YAML::Node& n) {
+  SourceMark m{file, 0, 0};
+  if (n.IsDefined()) {
+    auto mk = n.Mark();
+    if (mk.line >= 0) {
+      m.line = mk.line + 1;
+      m.column = mk.column + 1;
+    }
+  }
+  return m;
+}
+
+std::shared_ptr<CaseDocument::State> parse(const std::string& text, const std::string& name) {
+  auto s = std::make_shared<CaseDocument::State>();
+  s->file = name;
+  if (text.find('\0') != std::string::npos)
+    throw InputError("", {name, 0, 0}, "the file holds binary data (a NUL byte); expected a YAML case file");
+  try {
+    s->doc = YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    throw InputError("", {name, e.mark.line + 1, e.mark.column + 1}, "not valid YAML: " + e.msg);
+  }
+  if (!s->doc.IsDefined() || s->doc.IsNull())
+    throw InputError("", {name, 0, 0}, "the case file is empty; expected a YAML mapping of case keys");
+  if (!s->doc.IsMap())
+    throw InputError("", mark_of(name, s->doc), "expected a YAML mapping of case keys at the top level");
+  return s;
+}
+}  // namespace
+
+CaseDocument CaseDocument::from_file(const std::string& path) {
+  std::ifstream f(path, std::ios::binary);
+  if (!f) throw InputError("", {path, 0, 0}, "cannot open the case file");
+  std::stringstream ss;
+  ss << f.rdbuf();
+  return CaseDocument(parse(ss.str(), path));
+}
+
+CaseDocument CaseDocument::from_string(const std::string& text, const std::string& name) {
+  return CaseDocument(parse(text, name));
+}
+
+CaseNode CaseDocument::root() { return CaseNode(state_, state_->doc, ""); }
+
+std::size_t edit_distance(const std::string& a, const std::string& b) {
+  std::vector<std::size_t> prev(b.size() + 1), cur(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) prev[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    cur[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j)
+      cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, prev[j - 1] + (a[i - 1] == b[j - 1] ? 0 : 1)});
+    std::swap(prev, cur);
+  }
+  return prev[b.size()];
+}
+
+void CaseDocument::reject_unknown_keys() const {
+  // Walk the tree; a map whose path was queried must hold only queried keys.
+  std::function<void(const YAML::Node&, const std::string&)> walk = [&](const YAML::Node& n,
+                                                                         const std::string& path) {
+    if (n.IsMap()) {
+      auto q = state_->queried.find(path);
+      if (q == state_->queried.end()) return;  // a free-form map nobody inspected key by key
+      for (auto it = n.begin(); it != n.end(); ++it) {
+        std::string k = it->first.as<std::string>();
+        std::string kp = path.empty() ? k : path + "." + k;
+        if (!q->second.count(k)) {
+          std::string best;
+          std::size_t bd = 1000;
+          for (const auto& known : q->second) {
+            std::size_t d = edit_distance(k, known);
+            if (d < bd) { bd = d; best = known; }
+          }
+          std::string msg = "unknown key";
+          if (!best.empty() && bd <= std::max<std::size_t>(2, k.size() / 3)) msg += "; did you mean '" + best + "'?";
+          else if (!q->second.empty()) {
+            msg += "; known keys here:";
+            for (const auto& known : q->second) msg += " " + known;
+          }
+          throw InputError(kp, mark_of(state_->file, it->first), msg);
+        }
+        walk(it->second, kp);
+      }
+    } else if (n.IsSequence()) {
+      for (std::size_t i = 0; i < n.size(); ++i) walk(n[i], path + "[" + std::to_string(i) + "]");
+    }
+  };
+  walk(state_->doc, "");
+}
+
+SourceMark CaseNode::mark() const { return mark_of(state_->file, node_); }
+
+void CaseNode::fail(const std::string& message) const { throw InputError(path_, mark(), message); }
+
+void CaseNode::fail_key(const std::string& key, const std::string& message) const {
+  YAML::Node n = node_.IsMap() ? node_[key] : YAML::Node();
+  SourceMark m = (n.IsDefined() && !n.IsNull()) ? mark_of(state_->file, n) : mark();
+  if (n.IsDefined() && n.IsNull()) m = mark();
+  throw InputError(child_path(key), m, message);
+}
+
+YAML::Node CaseNode::get(const std::string& key) const {
+  if (!node_.IsMap()) fail("expected a mapping (key: value pairs) here");
+  state_->queried[path_].insert(key);
+  // Use a const node so operator[] never inserts.
+  const YAML::Node& cn = node_;
+  return cn[key];
+}
+
+bool CaseNode::has(const std::string& key) const {
+  YAML::Node n = get(key);
+  return n.IsDefined() && !n.IsNull();
+}
+
+CaseNode CaseNode::child(const std::string& key) const {
+  YAML::Node n = get(key);
+  if (!n.IsDefined() || n.IsNull()) fail("missing required key '" + key + "'");
+  return CaseNode(state_, n, child_path(key));
+}
+
+std::optional<CaseNode> CaseNode::optional_child(const std::string& key) const {
+  YAML::Node n = get(key);
+  if (!n.IsDefined() || n.IsNull()) return std::nullopt;
+  return CaseNode(state_, n, child_path(key));
+}
+
+std::vector<CaseNode> CaseNode::items() const {
+  if (!node_.IsSequence()) fail("expected a list");
+  std::vector<CaseNode> out;
+  for (std::size_t i = 0; i < node_.size(); ++i)
+    out.emplace_back(state_, node_[i], path_ + "[" + std::to_string(i) + "]");
+  return out;
+}
+
+std::vector<std::string> CaseNode::keys() const {
+  if (!node_.IsMap()) fail("expected a mapping (key: value pairs) here");
+  std::vector<std::string> out;
+  for (auto it = node_.begin(); it != node_.end(); ++it) {
+    out.push_back(it->first.as<std::string>());
+    state_->queried[path_].insert(out.back());
+  }
+  return out;
+}
+
+double CaseNode::scalar_number(const YAML::Node& n, const std::string& path, Dimension d) const {
+  SourceMark m = mark_of(state_->file, n);
+  if (!n.IsScalar()) throw InputError(path, m, "expected a number" + std::string(d == dim::none ? "" : " (with a unit of " + d.str() + ")"));
+  const std::string text = n.Scalar();
+  std::string err;
+  auto q = parse_quantity(text, &err);
+  if (!q) throw InputError(path, m, err);
+  bool has_unit = text.find_first_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ") != std::string::npos;
+  // "1e-3" has a letter but no unit: decide by the parsed dimension and a trailing unit token.
+  if (has_unit) {
+    char* end = nullptr;
+    std::strtod(text.c_str(), &end);
+    std::string rest(end);
+    has_unit = rest.find_first_not_of(" \t") != std::string::npos;
+  }
+  if (!has_unit) return q->value;
+  if (q->dimension != d)
+    throw InputError(path, m, "wrong dimension: '" + text + "' is " + q->dimension.str() + ", expected " + d.str());
+  if (d == dim::none) return q->value;
+  if (!state_->units.can_convert())
+    throw InputError(path, m, "a value with a unit needs reference scales in normalised units (units.reference)");
+  return state_->units.from_si(q->value, d);
+}
+
+double CaseNode::number(const std::string& key, Dimension d) const {
+  YAML::Node n = get(key);
+  if (!n.IsDefined() || n.IsNull()) fail("missing required key '" + key + "' (a number" + std::string(d == dim::none ? "" : ", " + d.str()) + ")");
+  return scalar_number(n, child_path(key), d);
+}
+
+double CaseNode::number_or(const std::string& key, double fallback, Dimension d) const {
+  YAML::Node n = get(key);
+  if (!n.IsDefined() || n.IsNull()) return fallback;
+  return scalar_number(n, child_path(key), d);
+}
+
+double CaseNode::as_number(Dimension d) const { return scalar_number(node_, path_, d); }
+
+long long CaseNode::integer(const std::string& key) const {
+  YAML::Node n = get(key);
+  if (!n.IsDefined() || n.IsNull()) fail("missing required key '" + key + "' (an integer)");
+  try {
+    if (!n.IsScalar()) throw YAML::Exception(n.Mark(), "");
+    return n.as<long long>();
+  } catch (const YAML::Exception&) {
+    throw InputError(child_path(key), mark_of(state_->file, n), "expected an integer");
+  }
+}
+
+long long CaseNode::integer_or(const std::string& key, long long fallback) const {
+  return has(key) ? integer(key) : fallback;
+}
+
+bool CaseNode::boolean_or(const std::string& key, bool fallback) const {
+  YAML::Node n = get(key);
+  if (!n.IsDefined() || n.IsNull()) return fallback;
+  try {
+    if (!n.IsScalar()) throw YAML::Exception(n.Mark(), "");
+    return n.as<bool>();
+  } catch (const YAML::Exception&) {
+    throw InputError(child_path(key), mark_of(state_->file, n), "expected true or false");
+  }
+}
+
+std::string CaseNode::string(const std::string& key) const {
+  YAML::Node n = get(key);
+  if (!n.IsDefined() || n.IsNull()) fail("missing required key '" + key + "' (a string)");
+  if (!n.IsScalar()) throw InputError(child_path(key), mark_of(state_->file, n), "expected a string");
+  return n.Scalar();
+}
+
+std::string CaseNode::string_or(const std::string& key, const std::string& fallback) const {
+  return has(key) ? string(key) : fallback;
+}
+
+std::string CaseNode::choice(const std::string& key, const std::vector<std::string>& options) const {
+  std::string v = string(key);
+  if (std::find(options.begin(), options.end(), v) != options.end()) return v;
+  std::string msg = "'" + v + "' is not one of:";
+  for (const auto& o : options) msg += " " + o;
+  throw InputError(child_path(key), mark_of(state_->file, get(key)), msg);
+}
+
+std::string CaseNode::choice_or(const std::string& key, const std::vector<std::string>& options,
+                                const std::string& fallback) const {
+  return has(key) ? choice(key, options) : fallback;
+}
+
+std::vector<double> CaseNode::numbers(const std::string& key, Dimension d) const {
+  YAML::Node n = get(key);
+  if (!n.IsDefined() || n.IsNull()) fail("missing required key '" + key + "' (a list of numbers)");
+  if (!n.IsSequence()) throw InputError(child_path(key), mark_of(state_->file, n), "expected a list of numbers, e.g. [1, 2]");
+  std::vector<double> out;
+  for (std::size_t i = 0; i < n.size(); ++i)
+    out.push_back(scalar_number(n[i], child_path(key) + "[" + std::to_string(i) + "]", d));
+  return out;
+}
+
+Vec3 CaseNode::vec3_or(const std::string& key, Vec3 fallback, Dimension d) const {
+  if (!has(key)) return fallback;
+  auto v = numbers(key, d);
+  if (v.size() != 2 && v.size() != 3) fail_key(key, "expected 2 or 3 numbers");
+  return {v[0], v[1], v.size() == 3 ? v[2] : 0.0};
+}
+
+void CaseNode::require_positive(const std::string& key, double v) const {
+  if (!(v > 0) || !std::isfinite(v)) fail_key(key, "must be a positive number, got " + std::to_string(v));
+}
+void CaseNode::require_nonnegative(const std::string& key, double v) const {
+  if (!(v >= 0) || !std::isfinite(v)) fail_key(key, "must be zero or positive, got " + std::to_string(v));
+}
+void CaseNode::require_range(const std::string& key, double v, double lo, double hi) const {
+  if (!(v >= lo && v <= hi))
+    fail_key(key, "must lie in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " + std::to_string(v));
+}
+
+}  // namespace hfdem
