@@ -1,0 +1,24 @@
+#pragma once
+// Applies the parallel-bond law to every intact bond and records breaks.
+#include <vector>
+
+#include "bond/bonds.hpp"
+#include "neighbor/neighbor.hpp"
+
+namespace hfdem {
+
+struct BondForces {
+  std::vector<Vec3> force_j, moment_i, moment_j;
+  std::vector<std::uint8_t> breaking;  // scratch: set by the parallel loop
+  Incidence incidence;
+  void resize(const Bonds& b, std::size_t n_particles);
+};
+
+// Computes forces of intact bonds; bonds that fail in this step are marked
+// broken (their force is zero from this step on) and appended to b.breaks
+// in bond order, so the record is the same on any thread count.
+// Returns the number of new breaks.
+std::size_t compute_bond_forces(Bonds& b, const Particles& p, double dt, double time, std::int64_t step,
+                                BondForces& out);
+
+}  // namespace hfdem

@@ -1,0 +1,44 @@
+#pragma once
+// Axis-aligned planar walls: fixed, moving at a set velocity, or
+// servo-controlled to hold a normal stress (compression positive).
+// Contact with a wall is a frictionless linear spring K = A E / R.
+// Servo (PFC's form): v = G (sigma_measured - sigma_target), outward,
+// G = relax * area / (K_sum dt), |v| <= max_speed.
+#include <vector>
+
+#include "particles/particles.hpp"
+
+namespace hfdem {
+
+enum class WallMode { fixed, velocity, servo };
+
+struct Wall {
+  int axis = 0;            // 0 x, 1 y, 2 z
+  int side = -1;           // -1: lower wall (normal +axis), +1: upper wall (normal -axis)
+  double position = 0;
+  double velocity = 0;     // along +axis
+  WallMode mode = WallMode::fixed;
+  double target_stress = 0;
+  double relax = 0.5;
+  double max_speed = 0;    // 0: no limit
+  // Results of the last force evaluation:
+  double force = 0;        // total normal force the particles push on the wall (> 0)
+  double stiffness = 0;    // sum of contact stiffness
+  double area = 1;
+};
+
+struct Walls {
+  std::vector<Wall> wall;
+  double thickness = 1.0;  // out-of-plane size in 2-D
+
+  bool empty() const { return wall.empty(); }
+  // Adds wall forces to p.f / p.m (serial over walls, fixed order).
+  void apply(Particles& p);
+  void update_areas(const Particles& p);
+  void move(double dt);
+  void servo(double dt);
+  double stiffness_at(const Particles& p, std::size_t i) const;  // for the time step
+  Wall* find(int axis, int side);
+};
+
+}  // namespace hfdem

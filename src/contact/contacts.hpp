@@ -1,0 +1,35 @@
+#pragma once
+// The contact list: every neighbour pair with its law parameters and the
+// shear-force history that the incremental law carries across steps. The
+// history survives neighbour-list rebuilds (matched by stable particle ids).
+#include <vector>
+
+#include "contact/linear_contact.hpp"
+#include "neighbor/neighbor.hpp"
+#include "particles/particles.hpp"
+
+namespace hfdem {
+
+struct ContactParams {
+  double stiffness_ratio = 1.0;  // kappa = K_n / K_s
+};
+
+struct Contacts {
+  PairIndex pairs;
+  std::vector<LinearContact> law;  // per pair
+  std::vector<Vec3> fs;            // shear force on j (history)
+  std::vector<double> fn;          // normal force this step (0 when apart)
+  std::vector<Vec3> force_j, moment_i, moment_j;  // this step
+  Incidence incidence;
+
+  std::size_t size() const { return pairs.size(); }
+  // Rebuilds the pair list (keeping history of pairs still listed).
+  void rebuild(const Particles& p, NeighborSearch& ns, const ContactParams& cp);
+  // Evaluates every pair; dt turns the half-step velocity into an increment.
+  void compute(const Particles& p, double dt);
+  std::size_t active() const;
+};
+
+LinearContact make_contact_law(const Particles& p, std::size_t i, std::size_t j, const ContactParams& cp);
+
+}  // namespace hfdem

@@ -1,0 +1,44 @@
+#pragma once
+// Linked-cell neighbour search with a skin (Verlet list). Pairs whose centre
+// distance is below R_i + R_j + skin are listed once (i < j), in a fixed
+// order, so results do not depend on thread count. The list is rebuilt only
+// when some particle has moved more than skin/2 since the last build, which
+// guarantees that no contact is missed in between. Cost O(N).
+#include <cstdint>
+#include <vector>
+
+#include "particles/particles.hpp"
+
+namespace hfdem {
+
+struct PairIndex {
+  std::vector<std::uint32_t> i, j;
+  std::size_t size() const { return i.size(); }
+  void clear() { i.clear(); j.clear(); }
+};
+
+class NeighborSearch {
+ public:
+  explicit NeighborSearch(double skin) : skin_(skin) {}
+  double skin() const { return skin_; }
+  bool needs_rebuild(const Particles& p) const;
+  void build(const Particles& p, PairIndex& out);
+  std::int64_t builds() const { return builds_; }
+
+ private:
+  double skin_;
+  std::vector<Vec3> x_at_build_;
+  std::vector<std::uint32_t> cell_start_, cell_items_, cell_of_;
+  std::vector<std::uint32_t> scratch_;
+  std::int64_t builds_ = 0;
+};
+
+// Per-particle list of the interactions it takes part in, for a gather of
+// forces that needs no atomics: entry = (interaction << 1) | (1 if particle is j).
+struct Incidence {
+  std::vector<std::uint32_t> start;  // size n+1
+  std::vector<std::uint32_t> entry;
+  void build(std::size_t n, const std::vector<std::uint32_t>& i, const std::vector<std::uint32_t>& j);
+};
+
+}  // namespace hfdem

@@ -1,0 +1,75 @@
+#pragma once
+// The simulation driver: owns the model's state and steps it in phases.
+// One step (the paper's extended velocity Verlet, six sub-steps):
+//   1 positions           verlet_first_half, walls move
+//   2-4 coupling          hook->before_forces(): apertures, heads, fluid forces (f_ext)
+//   5 interactions        neighbour rebuild if needed, contacts, bonds, walls
+//   6 velocities          gather, gravity, damping, verlet_second_half; servo walls
+// Exchange points for a later MPI decomposition sit between these phases.
+#include <array>
+#include <chrono>
+#include <cstdint>
+#include <string>
+
+#include "bond/bond_forces.hpp"
+#include "boundary/walls.hpp"
+#include "contact/contacts.hpp"
+#include "integrate/timestep.hpp"
+#include "integrate/verlet.hpp"
+
+namespace hfdem {
+
+enum Phase : int { ph_positions = 0, ph_coupling, ph_neighbors, ph_contacts, ph_bonds, ph_walls, ph_velocities, ph_count };
+inline const char* phase_name(int ph) {
+  static const char* names[] = {"positions", "coupling", "neighbors", "contacts", "bonds", "walls", "velocities"};
+  return names[ph];
+}
+
+struct PhaseTimers {
+  std::array<double, ph_count> seconds{};
+  double total() const {
+    double t = 0;
+    for (double s : seconds) t += s;
+    return t;
+  }
+};
+
+class Simulation;
+// The coupling (or any other per-step physics) plugs in here.
+class StepHook {
+ public:
+  virtual ~StepHook() = default;
+  virtual void before_forces(Simulation& sim) = 0;
+};
+
+class Simulation {
+ public:
+  Particles particles;
+  Bonds bonds;
+  Contacts contacts;
+  Walls walls;
+  ContactParams contact_params;
+  IntegratorParams integrator;
+  NeighborSearch neighbors{0.1};
+  BondForces bond_forces;
+  PhaseTimers timers;
+  StepHook* hook = nullptr;
+  bool time_phases = true;
+
+  double time = 0;
+  std::int64_t step_count = 0;
+
+  // Prepares lists after particles, bonds and walls are set up.
+  void initialise();
+  // Critical time step for the current state.
+  TimeStepEstimate critical_timestep() const;
+  void step();
+  void run(std::int64_t steps);
+  // Removes all interactions' stale results (after a change of bonds).
+  void refresh_bond_lists() { bond_forces.resize(bonds, particles.size()); }
+
+ private:
+  void gather();
+};
+
+}  // namespace hfdem
