@@ -1,0 +1,107 @@
+#include "particles/packing.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "neighbor/neighbor.hpp"
+
+namespace hfdem {
+
+std::vector<Sphere> hex_lattice(int nx, int ny, double radius, const Vec3& origin) {
+  std::vector<Sphere> out;
+  out.reserve(static_cast<std::size_t>(nx) * ny);
+  const double s = 2 * radius, h = s * std::sqrt(3.0) / 2;
+  for (int j = 0; j < ny; ++j)
+    for (int i = 0; i < nx; ++i)
+      out.push_back({origin + Vec3{radius + i * s + (j % 2 ? radius : 0.0), radius + j * h, 0}, radius});
+  return out;
+}
+
+std::vector<Sphere> fcc_lattice(int nx, int ny, int nz, double radius, const Vec3& origin) {
+  // Close-packed hexagonal layers stacked ABC: layer k is shifted in the
+  // plane by m (R, h/3), m = k mod 3, and sits at height k s sqrt(2/3).
+  std::vector<Sphere> out;
+  out.reserve(static_cast<std::size_t>(nx) * ny * nz);
+  const double s = 2 * radius, h = s * std::sqrt(3.0) / 2, dz = s * std::sqrt(2.0 / 3.0);
+  for (int k = 0; k < nz; ++k) {
+    const double m = k % 3;
+    for (int j = 0; j < ny; ++j)
+      for (int i = 0; i < nx; ++i)
+        out.push_back({origin + Vec3{radius + i * s + (j % 2 ? radius : 0.0) + m * radius,
+                                     radius + j * h + m * h / 3, radius + k * dz},
+                       radius});
+  }
+  return out;
+}
+
+std::vector<Sphere> clip_to_disc(const std::vector<Sphere>& s, const Vec3& centre, double radius) {
+  std::vector<Sphere> out;
+  for (const auto& q : s) {
+    double dx = q.x.x - centre.x, dy = q.x.y - centre.y;
+    if (dx * dx + dy * dy <= (radius - q.r) * (radius - q.r)) out.push_back(q);
+  }
+  return out;
+}
+
+std::vector<Sphere> random_dense(Dim d, const Vec3& lo, const Vec3& hi, double rmin, double rmax,
+                                 double target_fraction, Rng& rng) {
+  const bool two = d == Dim::two;
+  const double pi = std::numbers::pi;
+  const double vol = (hi.x - lo.x) * (hi.y - lo.y) * (two ? 1.0 : (hi.z - lo.z));
+  const double rmean = 0.5 * (rmin + rmax);
+  const double vp = two ? pi * rmean * rmean : 4.0 / 3.0 * pi * rmean * rmean * rmean;
+  const std::size_t n = static_cast<std::size_t>(std::ceil(target_fraction * vol / vp));
+  // Seeds at a reduced size (scale s0) so that random placement succeeds.
+  std::vector<double> rfinal(n);
+  for (auto& r : rfinal) r = rng.uniform(rmin, rmax);
+  double solid = 0;
+  for (double r : rfinal) solid += two ? pi * r * r : 4.0 / 3.0 * pi * r * r * r;
+  const double scale_full = std::pow(target_fraction * vol / solid, two ? 0.5 : 1.0 / 3.0);
+  Particles p;
+  p.dim = d;
+  for (std::size_t k = 0; k < n; ++k) {
+    Vec3 x{rng.uniform(lo.x, hi.x), rng.uniform(lo.y, hi.y), two ? 0.0 : rng.uniform(lo.z, hi.z)};
+    p.add(static_cast<std::int64_t>(k), x, rfinal[k] * 0.3, 1.0, 1.0, 0.0);
+  }
+  // Grow radii in stages; after each, relax overlaps with a damped
+  // repulsive-spring iteration (positions move along the net push, kept
+  // inside the box). Cheap, deterministic, and good enough to reach the
+  // target fraction with small residual overlaps; the DEM run that follows
+  // removes the rest.
+  NeighborSearch ns(rmax);
+  PairIndex pairs;
+  const int stages = 40;
+  std::vector<Vec3> push(n);
+  for (int st = 1; st <= stages; ++st) {
+    double scale = scale_full * (0.3 + 0.7 * st / stages);
+    for (std::size_t k = 0; k < n; ++k) p.radius[k] = rfinal[k] * scale;
+    for (int it = 0; it < 30; ++it) {
+      if (ns.needs_rebuild(p)) ns.build(p, pairs);
+      std::fill(push.begin(), push.end(), Vec3{});
+      double worst = 0;
+      for (std::size_t q = 0; q < pairs.size(); ++q) {
+        auto i = pairs.i[q], j = pairs.j[q];
+        Vec3 dvec = p.x[j] - p.x[i];
+        double dist = norm(dvec);
+        double ov = p.radius[i] + p.radius[j] - dist;
+        if (ov <= 0 || dist == 0) continue;
+        Vec3 nrm = dvec / dist;
+        worst = std::max(worst, ov / std::min(p.radius[i], p.radius[j]));
+        push[i] -= nrm * (0.5 * ov);
+        push[j] += nrm * (0.5 * ov);
+      }
+      for (std::size_t k = 0; k < n; ++k) {
+        p.x[k] += push[k] * 0.5;
+        for (int c = 0; c < (two ? 2 : 3); ++c)
+          p.x[k][c] = std::clamp(p.x[k][c], lo[c] + p.radius[k], hi[c] - p.radius[k]);
+      }
+      if (worst < 1e-3) break;
+    }
+  }
+  std::vector<Sphere> out(n);
+  for (std::size_t k = 0; k < n; ++k) out[k] = {p.x[k], p.radius[k]};
+  return out;
+}
+
+}  // namespace hfdem

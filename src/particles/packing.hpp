@@ -1,0 +1,31 @@
+#pragma once
+// Packings: where particles go and how big they are, before any physics.
+//   hex_lattice   2-D hexagonal (triangular) lattice, spacing = 2R
+//   fcc_lattice   3-D face-centred cubic (close-packed) block, spacing = 2R
+//   random_dense  dense random packing in a box by radius expansion
+//                 (PFC's genesis: random non-overlapping seeds at reduced
+//                 size, grown and relaxed with repulsive contacts)
+#include <cstdint>
+#include <vector>
+
+#include "core/rng.hpp"
+#include "particles/particles.hpp"
+
+namespace hfdem {
+
+struct Sphere {
+  Vec3 x;
+  double r;
+};
+
+std::vector<Sphere> hex_lattice(int nx, int ny, double radius, const Vec3& origin = {});
+std::vector<Sphere> fcc_lattice(int nx, int ny, int nz, double radius, const Vec3& origin = {});
+// Dense random packing of spheres with radii uniform in [rmin, rmax] filling
+// the box [lo, hi] (z ignored in 2-D) to the target solid fraction.
+std::vector<Sphere> random_dense(Dim d, const Vec3& lo, const Vec3& hi, double rmin, double rmax,
+                                 double target_fraction, Rng& rng);
+
+// Keeps the spheres whose centre lies inside a disc (2-D) or cylinder along z.
+std::vector<Sphere> clip_to_disc(const std::vector<Sphere>& s, const Vec3& centre, double radius);
+
+}  // namespace hfdem

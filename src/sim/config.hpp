@@ -1,0 +1,96 @@
+#pragma once
+// Typed configuration of a run. Filled once from the case file by io/
+// (units already converted to the run's system), or directly by tests and
+// benchmarks. Physics code takes these plain numbers, never parser objects.
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "bond/parallel_bond.hpp"
+#include "boundary/walls.hpp"
+#include "core/units.hpp"
+#include "particles/particles.hpp"
+
+namespace hfdem {
+
+using Bounds = std::array<double, 2>;  // uniform perturbation factors [lo, hi]
+
+struct PackingConfig {
+  std::string type = "hex";     // hex | fcc | random
+  int nx = 10, ny = 10, nz = 1;  // lattice counts
+  double radius = 0.5;          // mean radius [length]
+  Bounds radius_factor{1, 1};   // radius perturbation (paper: 0.94-1.06)
+  Vec3 size{};                  // box for random packing [length]
+  double solid_fraction = 0.85; // target for random packing (2-D ~0.85, 3-D ~0.62)
+  std::string shape = "box";    // box | disc (a disc/cylinder cut from the packing)
+  double disc_diameter = 0;     // [length], for shape = disc
+};
+
+struct BondConfig {
+  bool enabled = true;
+  double modulus = 1;            // bond modulus E_bar [stress]
+  double stiffness_ratio = 1;    // kn_bar/ks_bar
+  double radius_multiplier = 1;  // lambda_bar
+  BreakCriterion criterion = BreakCriterion::strength;
+  double tension = 1e300;        // sigma_c [stress] or eps_t [-]
+  double shear = 1e300;          // tau_c [stress] or eps_s [-]
+  Bounds limit_factor{1, 1};     // perturbation of the thresholds
+  double gap_tolerance = 1e-6;   // bonds form where gap < tol * min(R) [-]
+};
+
+struct MaterialConfig {
+  double density = 1;          // [density]
+  double modulus = 1;          // contact modulus E_c [stress]
+  Bounds modulus_factor{1, 1};  // perturbation of E (paper: 0.94-1.06)
+  double stiffness_ratio = 1;  // kappa = K_n/K_s
+  double friction = 0.5;       // mu [-]
+  BondConfig bond;
+};
+
+struct WallConfig {
+  int axis = 0;
+  int side = -1;
+  WallMode mode = WallMode::fixed;
+  double velocity = 0;      // inward speed [velocity] for mode velocity
+  double stress = 0;        // target normal stress [stress] for mode servo
+  double max_speed = 0;     // servo speed limit [velocity]; 0: automatic
+};
+
+struct TimeConfig {
+  double dt = 0;               // 0: automatic [time]
+  double safety = 0.8;         // dt = safety * dt_crit when automatic
+  bool allow_unstable = false; // accept a user dt above the estimate
+  std::int64_t steps = 0;      // 0: use end_time
+  double end_time = 0;         // [time]
+};
+
+struct TestConfig {
+  std::string type = "none";   // none | uniaxial | brazilian
+  double platen_speed = 0;     // [velocity] each platen, inward; 0: automatic
+  double stop_fraction = 0.7;  // stop when stress falls below this share of the peak
+  double max_strain = 0.05;    // stop at this axial strain
+};
+
+struct OutputConfig {
+  std::int64_t interval = 0;   // steps between outputs; 0: about 100 outputs
+  bool vtk = true;
+};
+
+struct CaseConfig {
+  std::string name = "case";
+  std::uint64_t seed = 1;
+  Dim dim = Dim::two;
+  std::string units = "normalised";
+  PackingConfig packing;
+  MaterialConfig material;
+  double damping = 0.7;
+  Vec3 gravity{};
+  std::vector<WallConfig> walls;
+  double wall_gap = 0;          // walls start this far from the packing [length]
+  TimeConfig time;
+  TestConfig test;
+  OutputConfig output;
+};
+
+}  // namespace hfdem

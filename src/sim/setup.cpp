@@ -1,0 +1,137 @@
+#include "sim/setup.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "contact/micro_params.hpp"
+#include "core/error.hpp"
+#include "particles/packing.hpp"
+
+namespace hfdem {
+
+namespace {
+
+double draw(Rng& rng, const Bounds& b) { return b[0] == b[1] ? b[0] : rng.uniform(b[0], b[1]); }
+
+std::vector<Sphere> make_packing(const CaseConfig& c, Rng& rng) {
+  const auto& pk = c.packing;
+  // Lattice spacing leaves room for the largest perturbed radius, so that
+  // no two particles overlap at the start (no locked-in contact force).
+  const double rl = pk.radius * std::max(1.0, pk.radius_factor[1]);
+  std::vector<Sphere> s;
+  if (pk.type == "hex") {
+    s = hex_lattice(pk.nx, pk.ny, rl);
+  } else if (pk.type == "fcc") {
+    s = fcc_lattice(pk.nx, pk.ny, pk.nz, rl);
+  } else {
+    Vec3 hi = pk.size;
+    if (c.dim == Dim::two) hi.z = 0;
+    s = random_dense(c.dim, {}, hi, pk.radius * pk.radius_factor[0], pk.radius * pk.radius_factor[1],
+                     pk.solid_fraction, rng);
+    return s;  // radii already drawn
+  }
+  if (pk.shape == "disc") {
+    Vec3 lo{1e300, 1e300, 0}, hi{-1e300, -1e300, 0};
+    for (const auto& q : s) {
+      lo.x = std::min(lo.x, q.x.x); lo.y = std::min(lo.y, q.x.y);
+      hi.x = std::max(hi.x, q.x.x); hi.y = std::max(hi.y, q.x.y);
+    }
+    s = clip_to_disc(s, (lo + hi) * 0.5, 0.5 * pk.disc_diameter);
+  }
+  for (auto& q : s) q.r = pk.radius * draw(rng, pk.radius_factor);
+  return s;
+}
+
+}  // namespace
+
+std::size_t form_bonds(Simulation& sim, const BondConfig& bc, double contact_modulus, Rng& rng) {
+  auto& p = sim.particles;
+  if (!bc.enabled || p.size() == 0) return 0;
+  double rmax = *std::max_element(p.radius.begin(), p.radius.end());
+  NeighborSearch ns(bc.gap_tolerance * rmax * (1 + 1e-9) + 1e-12 * rmax);
+  PairIndex cand;
+  ns.build(p, cand);
+  std::size_t formed = 0;
+  for (std::size_t k = 0; k < cand.size(); ++k) {
+    auto i = cand.i[k], j = cand.j[k];
+    double d = norm(p.x[j] - p.x[i]);
+    double ri = p.radius[i], rj = p.radius[j];
+    if (d - ri - rj >= bc.gap_tolerance * std::min(ri, rj)) continue;
+    // The bond modulus carries each particle's perturbation of E.
+    double ei = bc.modulus * p.modulus[i] / contact_modulus;
+    double ej = bc.modulus * p.modulus[j] / contact_modulus;
+    double kn = bond_normal_stiffness(ri, rj, ei, ej);
+    double rb = bc.radius_multiplier * std::min(ri, rj);
+    SectionProperties sp = section(p.dim, rb);
+    BondLimits lim{bc.criterion, bc.tension * draw(rng, bc.limit_factor), bc.shear * draw(rng, bc.limit_factor)};
+    sim.bonds.add(i, j, kn, kn / bc.stiffness_ratio, d, BondSection{sp.A, sp.I, sp.J, rb}, lim);
+    ++formed;
+  }
+  return formed;
+}
+
+SetupReport build_simulation(const CaseConfig& c, Simulation& sim) {
+  SetupReport rep;
+  Rng rng(c.seed);
+  sim = Simulation{};
+  auto& p = sim.particles;
+  p.dim = c.dim;
+  const auto& mat = c.material;
+  for (const auto& q : make_packing(c, rng)) {
+    double E = mat.modulus * draw(rng, mat.modulus_factor);
+    p.add(static_cast<std::int64_t>(p.size()), q.x, q.r, mat.density, E, mat.friction);
+  }
+  if (p.size() == 0) throw InputError("particles", {}, "the packing holds no particle; check its size");
+  sim.contact_params.stiffness_ratio = mat.stiffness_ratio;
+  rep.bonds_formed = form_bonds(sim, mat.bond, mat.modulus, rng);
+
+  // Walls around the packing.
+  Vec3 lo{1e300, 1e300, 1e300}, hi = -lo;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    for (int d = 0; d < 3; ++d) {
+      lo[d] = std::min(lo[d], p.x[i][d] - p.radius[i]);
+      hi[d] = std::max(hi[d], p.x[i][d] + p.radius[i]);
+    }
+  for (const auto& wc : c.walls) {
+    Wall w;
+    w.axis = wc.axis;
+    w.side = wc.side;
+    w.mode = wc.mode;
+    w.position = wc.side < 0 ? lo[wc.axis] - c.wall_gap : hi[wc.axis] + c.wall_gap;
+    w.velocity = wc.mode == WallMode::velocity ? -wc.side * wc.velocity : 0.0;
+    w.target_stress = wc.stress;
+    w.max_speed = wc.max_speed;
+    sim.walls.wall.push_back(w);
+  }
+  double rmean = 0;
+  for (double r : p.radius) rmean += r;
+  rmean /= static_cast<double>(p.size());
+  sim.neighbors = NeighborSearch(0.2 * rmean);
+  sim.integrator.damping = c.damping;
+  sim.integrator.gravity = c.gravity;
+  sim.initialise();
+
+  TimeStepEstimate est = sim.critical_timestep();
+  rep.dt_crit = est.dt_crit;
+  if (c.time.dt > 0) {
+    rep.dt = c.time.dt;
+    if (c.time.dt > est.dt_crit && !c.time.allow_unstable)
+      throw InputError("time.dt", {}, "time step " + std::to_string(c.time.dt) + " is above the critical estimate " +
+                                          std::to_string(est.dt_crit) +
+                                          " (set time.allow_unstable: true to override, or leave dt to the automatic estimate)");
+    if (c.time.dt > c.time.safety * est.dt_crit) {
+      rep.dt_above_estimate = true;
+      rep.warnings.push_back("time.dt = " + std::to_string(c.time.dt) + " is above safety x critical estimate (" +
+                             std::to_string(c.time.safety * est.dt_crit) + "); the run may be unstable");
+    }
+  } else {
+    rep.dt = c.time.safety * est.dt_crit;
+  }
+  sim.integrator.dt = rep.dt;
+  for (auto& w : sim.walls.wall)
+    if (w.mode == WallMode::servo && w.max_speed <= 0) w.max_speed = 0.02 * rmean / rep.dt;
+  return rep;
+}
+
+}  // namespace hfdem

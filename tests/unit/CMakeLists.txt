@@ -1,0 +1,1 @@
+hfdem_test(test_engine unit hfdem_lib test_engine.cpp)
