@@ -1,1 +1,141 @@
-int main() { return 0; }
+// hfdem: the command line. Exit status: 0 ok, 2 bad input, 3 the run became
+// unphysical (the last good output is kept), 1 anything else.
+#include <CLI/CLI.hpp>
+
+#include <cstdlib>
+#include <filesystem>
+#include <iostream>
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
+#include "app/progress.hpp"
+#include "bench/bench_dem.hpp"
+#include "core/error.hpp"
+#include "io/case_config.hpp"
+#include "io/run_output.hpp"
+#include "sim/setup.hpp"
+
+using namespace hfdem;
+
+namespace {
+
+void set_threads(int n) {
+#ifdef _OPENMP
+  if (n > 0) omp_set_num_threads(n);
+#else
+  (void)n;
+#endif
+}
+
+int cmd_check(const std::string& path) {
+  CaseConfig c = load_case_file(path);
+  Simulation sim;
+  SetupReport rep = build_simulation(c, sim);
+  for (const auto& w : rep.warnings) std::cerr << "warning: " << w << "\n";
+  RunControl rc = plan_run(c, sim);
+  std::cout << path << ": ok. " << sim.particles.size() << " particles, " << sim.bonds.size() << " bonds, dt = " << rep.dt
+            << " (critical estimate " << rep.dt_crit << "), up to " << rc.max_steps << " steps\n";
+  return 0;
+}
+
+int cmd_run(const std::string& path, const std::string& out, bool force, bool quiet) {
+  // Everything that can be wrong with the input is found before anything is written.
+  CaseConfig c = load_case_file(path);
+  Simulation sim;
+  SetupReport rep = build_simulation(c, sim);
+  prepare_output_dir(out, force);
+  Console con(quiet);
+  con.open_log(out + "/hfdem.log");
+  for (const auto& w : rep.warnings) con.warn("warning: " + w);
+  con.say("hfdem " HFDEM_VERSION ": case '" + c.name + "' (" + path + "), " + std::to_string(sim.particles.size()) +
+          " particles, " + std::to_string(sim.bonds.size()) + " bonds, dt = " + std::to_string(rep.dt) + " (" +
+          c.units + " units)");
+  RunWriter writer(out, c);
+  ProgressWriter pw(writer, con);
+  RunSummary s;
+  try {
+    s = run_case(c, sim, pw);
+  } catch (const PhysicsError& e) {
+    pw.done();
+    con.warn(std::string("error: ") + e.what());
+    con.warn("the outputs up to the last good step are in " + out + "/");
+    return 3;
+  }
+  pw.done();
+  writer.finish(sim, s, rep);
+  con.say("stopped at step " + std::to_string(s.steps) + ", t = " + std::to_string(s.time) + ": " + s.stop_reason);
+  for (const auto& r : s.results)
+    con.say("  " + r.name + " = " + std::to_string(r.value) + " [" +
+            (r.unit == "stress" ? unit_label(dim::stress, c.units) : r.unit) + "]");
+  con.say("results are in " + out + "/ (series.csv, summary.json, particles.pvd, bonds.pvd)");
+  return 0;
+}
+
+int cmd_plot(const std::string& dir) {
+  std::string script = std::string(HFDEM_SOURCE_DIR) + "/scripts/plot.py";
+  std::string cmd = "/usr/bin/python3 '" + script + "' '" + dir + "'";
+  int rc = std::system(cmd.c_str());
+  return rc == 0 ? 0 : 1;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"hfdem: bonded-particle DEM and fracture-network flow for hydraulic stimulation"};
+  app.set_version_flag("--version", std::string("hfdem ") + HFDEM_VERSION);
+  app.require_subcommand(1);
+  int threads = 0;
+  bool quiet = false, force = false;
+  std::string case_path, out_dir, plot_dir;
+  app.add_option("--threads", threads, "threads for the parallel loops (default: all cores)")->check(CLI::NonNegativeNumber);
+
+  auto* run = app.add_subcommand("run", "run a case and write its results under --out");
+  run->add_option("case", case_path, "case file (YAML)")->required();
+  run->add_option("--out", out_dir, "output folder (default: runs/<case name>)");
+  run->add_flag("--force", force, "overwrite an existing output folder");
+  run->add_flag("--quiet", quiet, "print only warnings and errors");
+  run->add_option("--threads", threads, "threads for the parallel loops")->check(CLI::NonNegativeNumber);
+
+  auto* check = app.add_subcommand("check", "validate a case (keys, units, time-step stability) without running it");
+  check->add_option("case", case_path, "case file (YAML)")->required();
+
+  auto* plot = app.add_subcommand("plot", "render the figures of a run folder as PNG");
+  plot->add_option("dir", plot_dir, "run output folder")->required();
+
+  int nx = 100, ny = 100, nz = 1;
+  std::int64_t steps = 1000;
+  auto* bench = app.add_subcommand("bench", "benchmark: bonded hexagonal monolayer (or 3-D block with --nz)");
+  bench->add_option("--nx", nx)->check(CLI::PositiveNumber);
+  bench->add_option("--ny", ny)->check(CLI::PositiveNumber);
+  bench->add_option("--nz", nz)->check(CLI::PositiveNumber);
+  bench->add_option("--steps", steps)->check(CLI::PositiveNumber);
+  bench->add_option("--threads", threads)->check(CLI::NonNegativeNumber);
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    int rc = app.exit(e);
+    return rc == 0 ? 0 : 2;
+  }
+  set_threads(threads);
+  try {
+    if (*run) {
+      if (out_dir.empty()) out_dir = "runs/" + std::filesystem::path(case_path).stem().string();
+      return cmd_run(case_path, out_dir, force, quiet);
+    }
+    if (*check) return cmd_check(case_path);
+    if (*plot) return cmd_plot(plot_dir);
+    if (*bench) return bench_dem_main(nx, ny, nz, threads > 0 ? threads : 1, steps);
+  } catch (const InputError& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return 2;
+  } catch (const PhysicsError& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return 3;
+  } catch (const std::exception& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}

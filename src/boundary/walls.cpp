@@ -14,6 +14,12 @@ Wall* Walls::find(int axis, int side) {
   return nullptr;
 }
 
+const Wall* Walls::find(int axis, int side) const {
+  for (const auto& w : wall)
+    if (w.axis == axis && w.side == side) return &w;
+  return nullptr;
+}
+
 void Walls::apply(Particles& p) {
   for (auto& w : wall) {
     w.force = 0;

@@ -39,6 +39,7 @@ struct Walls {
   void servo(double dt);
   double stiffness_at(const Particles& p, std::size_t i) const;  // for the time step
   Wall* find(int axis, int side);
+  const Wall* find(int axis, int side) const;
 };
 
 }  // namespace hfdem

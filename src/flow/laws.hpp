@@ -26,6 +26,22 @@ struct CubicLaw {
   }
 };
 
+// Fluid properties. Gravity only converts pressure to head for output,
+// h = p / (rho_f g): the 2-D network lies in a horizontal plane, so elevation
+// does not drive flow (pressure is the piezometric pressure).
+struct FluidProperties {
+  double viscosity = 1.0;  // mu
+  double density = 1.0;    // rho_f
+  double gravity = 0.0;    // g (0: heads are not defined)
+
+  // h = p / (rho_f g); NaN when g or rho_f is not positive.
+  double head(double pressure) const {
+    return gravity > 0 && density > 0 ? pressure / (density * gravity) : std::nan("");
+  }
+  // p = rho_f g h (needs g > 0).
+  double pressure_from_head(double head) const { return density * gravity * head; }
+};
+
 // Hydraulic aperture of a wedge-shaped segment whose aperture varies linearly
 // from e_i to e_j (eq. 12, corrected; see seed/NOTES.md). Integrating the cubic
 // law along the segment, 1/e^3 = (1/L) int_0^L dx / e(x)^3, gives

@@ -269,4 +269,30 @@ void CaseNode::require_range(const std::string& key, double v, double lo, double
     fail_key(key, "must lie in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " + std::to_string(v));
 }
 
+UnitSystem parse_units(CaseDocument& doc) {
+  CaseNode root = doc.root();
+  UnitSystem u = UnitSystem::normalised_without_reference();
+  auto un = root.optional_child("units");
+  if (un && un->is_scalar()) {
+    std::string s = root.choice("units", {"SI", "normalised"});
+    if (s == "SI") u = UnitSystem::si();
+  } else if (un) {
+    std::string s = un->choice_or("system", {"SI", "normalised"}, "normalised");
+    if (s == "SI") {
+      u = UnitSystem::si();
+    } else if (auto ref = un->optional_child("reference")) {
+      doc.set_units(UnitSystem::si());  // reference scales are read in SI
+      double L = ref->number("length", dim::length);
+      double E = ref->number("stress", dim::stress);
+      double rho = ref->number("density", dim::density);
+      ref->require_positive("length", L);
+      ref->require_positive("stress", E);
+      ref->require_positive("density", rho);
+      u = UnitSystem::normalised(L, E, rho);
+    }
+  }
+  doc.set_units(u);
+  return u;
+}
+
 }  // namespace hfdem

@@ -95,6 +95,12 @@ class CaseNode {
   std::string path_;
 };
 
+// Reads the root key `units` (default: normalised without reference scales):
+//   units: SI | normalised
+//   units: {system: normalised, reference: {length: "1 mm", stress: "60 GPa", density: "2650 kg/m^3"}}
+// and tells the document, so quantities written with a unit convert.
+UnitSystem parse_units(CaseDocument& doc);
+
 // Edit distance used for "did you mean" suggestions.
 std::size_t edit_distance(const std::string& a, const std::string& b);
 

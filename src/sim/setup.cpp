@@ -7,6 +7,7 @@
 #include "contact/micro_params.hpp"
 #include "core/error.hpp"
 #include "particles/packing.hpp"
+#include "sim/protocol.hpp"
 
 namespace hfdem {
 
@@ -71,8 +72,10 @@ std::size_t form_bonds(Simulation& sim, const BondConfig& bc, double contact_mod
   return formed;
 }
 
-SetupReport build_simulation(const CaseConfig& c, Simulation& sim) {
+SetupReport build_simulation(const CaseConfig& case_in, Simulation& sim) {
   SetupReport rep;
+  CaseConfig c = case_in;
+  add_platens(c);
   Rng rng(c.seed);
   sim = Simulation{};
   auto& p = sim.particles;

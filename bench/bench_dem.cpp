@@ -1,0 +1,73 @@
+#include "bench/bench_dem.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
+#include "sim/setup.hpp"
+
+namespace hfdem {
+
+int bench_dem_main(int nx, int ny, int nz, int threads, std::int64_t steps) {
+#ifdef _OPENMP
+  omp_set_num_threads(std::max(1, threads));
+#else
+  threads = 1;
+#endif
+  CaseConfig c;
+  c.dim = Dim::three;
+  c.packing.type = "fcc";
+  c.packing.nx = nx;
+  c.packing.ny = ny;
+  c.packing.nz = std::max(1, nz);
+  c.packing.radius = 0.5;
+  c.packing.radius_factor = {0.94, 1.06};
+  c.material.bond.gap_tolerance = 0.3;
+  c.damping = 0.7;
+  c.gravity = {0, -1e-4, 0};
+  auto t_setup = std::chrono::steady_clock::now();
+  Simulation sim;
+  SetupReport rep = build_simulation(c, sim);
+  // Bottom row fixed, top row a platen moving down slowly.
+  auto& p = sim.particles;
+  double ylo = 1e300, yhi = -1e300;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    ylo = std::min(ylo, p.x[i].y);
+    yhi = std::max(yhi, p.x[i].y);
+  }
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (p.x[i].y < ylo + 0.25) p.fixed[i] = fix_all;
+    if (p.x[i].y > yhi - 0.25) {
+      p.fixed[i] = fix_all;
+      p.v[i] = {0, -1e-5, 0};
+    }
+  }
+  double setup_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_setup).count();
+  sim.timers = {};
+  auto t0 = std::chrono::steady_clock::now();
+  sim.run(steps);
+  double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  nlohmann::json j;
+  j["code"] = "hfdem";
+  j["particles"] = p.size();
+  j["bonds"] = sim.bonds.size();
+  j["threads"] = threads;
+  j["steps"] = steps;
+  j["seconds"] = secs;
+  j["setup_seconds"] = setup_s;
+  j["dt"] = rep.dt;
+  j["particle_steps_per_s"] = static_cast<double>(p.size()) * static_cast<double>(steps) / secs;
+  nlohmann::json share;
+  double tot = sim.timers.total();
+  for (int ph = 0; ph < ph_count; ++ph) share[phase_name(ph)] = tot > 0 ? sim.timers.seconds[ph] / tot : 0.0;
+  j["phase_share"] = share;
+  j["neighbor_builds"] = sim.neighbors.builds();
+  std::cout << j.dump() << std::endl;
+  return 0;
+}
+
+}  // namespace hfdem

@@ -1,0 +1,54 @@
+#include "app/progress.hpp"
+
+#include <unistd.h>
+
+#include <cstdio>
+#include <iostream>
+
+namespace hfdem {
+
+void Console::say(const std::string& line) {
+  if (!quiet_) std::cout << line << std::endl;
+  if (log_) log_ << line << std::endl;
+}
+
+void Console::warn(const std::string& line) {
+  std::cerr << line << std::endl;
+  if (log_) log_ << line << std::endl;
+}
+
+ProgressWriter::ProgressWriter(RunWriter& w, Console& c)
+    : writer_(w), console_(c), tty_(isatty(STDOUT_FILENO) != 0),
+      start_(std::chrono::steady_clock::now()), last_(start_) {}
+
+void ProgressWriter::progress(const Simulation& s, double fraction) {
+  if (console_.quiet()) return;
+  auto now = std::chrono::steady_clock::now();
+  double since = std::chrono::duration<double>(now - last_).count();
+  if (since < (tty_ ? 0.2 : 5.0) && fraction < 1) return;
+  last_ = now;
+  double el = std::chrono::duration<double>(now - start_).count();
+  double rate = el > 0 ? static_cast<double>(s.step_count) / el : 0;
+  double eta = fraction > 0 ? el * (1 - fraction) / fraction : 0;
+  char buf[256];
+  if (tty_) {
+    int w = 30, fill = static_cast<int>(fraction * w);
+    std::string bar(static_cast<std::size_t>(fill), '#');
+    bar.resize(static_cast<std::size_t>(w), '.');
+    std::snprintf(buf, sizeof buf, "\r[%s] %5.1f%%  step %lld  t = %.4g  %.0f steps/s  ETA %.0f s   ", bar.c_str(),
+                  100 * fraction, static_cast<long long>(s.step_count), s.time, rate, eta);
+    std::cout << buf << std::flush;
+    drew_ = true;
+  } else {
+    std::snprintf(buf, sizeof buf, "progress %5.1f%%  step %lld  t = %.4g  %.0f steps/s  ETA %.0f s", 100 * fraction,
+                  static_cast<long long>(s.step_count), s.time, rate, eta);
+    console_.say(buf);
+  }
+}
+
+void ProgressWriter::done() {
+  if (drew_) std::cout << "\n";
+  drew_ = false;
+}
+
+}  // namespace hfdem

@@ -1,1 +1,0 @@
-// placeholder until the flow module lands (delete when flow/*.cpp exist)

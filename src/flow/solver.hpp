@@ -1,0 +1,56 @@
+#pragma once
+// The steady network-flow solve, eqs. 19-21 of the paper in pressure form:
+// for every free node i with adjacent nodes j over segments s = (i, j)
+//   sum_s C_s (p_i - p_j) = q_i^s,     C_s = e_s^3 W / (12 mu L_s)
+// which is [T]{p} = {q^} with T_ii = sum_s C_s, T_ij = -C_s, and the terms of
+// fixed-pressure neighbours k moved to the right: q^_i = q_i^s + sum C_ik p_k.
+// Behind an interface so that a distributed solver (PETSc, hypre) can replace
+// the Eigen one without touching the callers.
+#include <memory>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "flow/boundary.hpp"
+#include "flow/network.hpp"
+
+namespace hfdem {
+
+struct SolveReport {
+  std::string solver;
+  bool converged = false;
+  std::size_t unknowns = 0;      // free nodes solved for
+  std::size_t fixed_nodes = 0;   // Dirichlet nodes
+  int clusters = 0;              // hydraulically connected components (segments with C > 0)
+  int clusters_isolated = 0;     // components without a fixed-pressure node: not solved
+  std::size_t nodes_isolated = 0;
+  double isolated_source = 0.0;  // sum |q_i^s| at nodes of isolated components (not injected)
+  double ignored_fixed_source = 0.0;  // sum |q_i^s| at fixed-pressure nodes (the fixed pressure absorbs it)
+  int iterations = 0;            // 0 for a direct solve
+  double residual = 0.0;         // ||q^ - T p|| / ||q^|| over the unknowns
+  bool pattern_rebuilt = false;  // the sparsity pattern (and symbolic factorisation) was rebuilt
+  double setup_s = 0, assemble_s = 0, factorize_s = 0, solve_s = 0;  // wall-clock seconds
+};
+
+class FlowSolver {
+ public:
+  virtual ~FlowSolver() = default;
+  virtual std::string name() const = 0;
+  // conductance[s] = C_s of segment s (>= 0; see segment_conductances()).
+  // pressure: on entry an initial guess (used by iterative solvers when its
+  // size matches), on return the pressure at every node: the fixed value at
+  // fixed nodes, the solution at free nodes, NaN in isolated components.
+  virtual SolveReport solve(const FlowNetwork& net, const FlowBoundary& bc, std::span<const double> conductance,
+                            std::vector<double>& pressure) = 0;
+};
+
+struct CgOptions {
+  double tolerance = 1e-12;  // on ||r|| / ||b||
+  int max_iterations = 0;    // 0: 2 x unknowns (Eigen's default)
+};
+
+// "ldlt" (sparse Cholesky LDL^T) or "cg" (conjugate gradients with incomplete
+// Cholesky, warm-started). Throws std::invalid_argument for another name.
+std::unique_ptr<FlowSolver> make_flow_solver(const std::string& name, const CgOptions& cg = {});
+
+}  // namespace hfdem

@@ -1,0 +1,193 @@
+#include "io/case_config.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace hfdem {
+
+namespace {
+
+Bounds parse_bounds(const CaseNode& n, const std::string& key, Bounds fallback) {
+  if (!n.has(key)) return fallback;
+  auto v = n.numbers(key);
+  if (v.size() != 2) n.fail_key(key, "expected two factors [low, high], e.g. [0.94, 1.06]");
+  if (!(v[0] > 0) || v[1] < v[0]) n.fail_key(key, "expected 0 < low <= high");
+  return {v[0], v[1]};
+}
+
+void parse_particles(const CaseNode& n, CaseConfig& c) {
+  auto& pk = c.packing;
+  pk.type = n.choice_or("packing", {"hex", "fcc", "random"}, c.dim == Dim::two ? "hex" : "fcc");
+  if (c.dim == Dim::two && pk.type == "fcc") n.fail_key("packing", "fcc is a 3-D packing; use hex in 2-D");
+  if (c.dim == Dim::three && pk.type == "hex") n.fail_key("packing", "hex is a 2-D packing; use fcc in 3-D");
+  pk.radius = n.number_or("radius", 0.5, dim::length);
+  n.require_positive("radius", pk.radius);
+  pk.radius_factor = parse_bounds(n, "radius_range", {1, 1});
+  if (pk.type == "random") {
+    pk.size = n.vec3_or("size", {}, dim::length);
+    n.require_positive("size", pk.size.x);
+    n.require_positive("size", pk.size.y);
+    if (c.dim == Dim::three) n.require_positive("size", pk.size.z);
+    pk.solid_fraction = n.number_or("solid_fraction", c.dim == Dim::two ? 0.84 : 0.6);
+    n.require_range("solid_fraction", pk.solid_fraction, 0.05, c.dim == Dim::two ? 0.88 : 0.64);
+  } else {
+    pk.nx = static_cast<int>(n.integer("nx"));
+    pk.ny = static_cast<int>(n.integer("ny"));
+    pk.nz = static_cast<int>(n.integer_or("nz", 1));
+    for (auto [k, v] : {std::pair{"nx", pk.nx}, {"ny", pk.ny}, {"nz", pk.nz}})
+      if (v < 1 || v > 100000) n.fail_key(k, "must be an integer in [1, 100000]");
+    if (c.dim == Dim::two && pk.nz != 1) n.fail_key("nz", "a 2-D case has nz = 1");
+  }
+  pk.shape = n.choice_or("shape", {"box", "disc"}, "box");
+  if (pk.shape == "disc") {
+    pk.disc_diameter = n.number("diameter", dim::length);
+    n.require_positive("diameter", pk.disc_diameter);
+  }
+}
+
+void parse_material(const CaseNode& n, CaseConfig& c) {
+  auto& m = c.material;
+  m.density = n.number_or("density", 1.0, dim::density);
+  n.require_positive("density", m.density);
+  m.modulus = n.number_or("modulus", 1.0, dim::stress);
+  n.require_positive("modulus", m.modulus);
+  m.modulus_factor = parse_bounds(n, "modulus_range", {1, 1});
+  m.stiffness_ratio = n.number_or("stiffness_ratio", 1.0);
+  n.require_positive("stiffness_ratio", m.stiffness_ratio);
+  m.friction = n.number_or("friction", 0.5);
+  n.require_nonnegative("friction", m.friction);
+  auto& b = m.bond;
+  b.modulus = m.modulus;
+  b.stiffness_ratio = m.stiffness_ratio;
+  auto bn = n.optional_child("bond");
+  if (!bn) return;
+  b.enabled = bn->boolean_or("enabled", true);
+  b.modulus = bn->number_or("modulus", m.modulus, dim::stress);
+  bn->require_positive("modulus", b.modulus);
+  b.stiffness_ratio = bn->number_or("stiffness_ratio", m.stiffness_ratio);
+  bn->require_positive("stiffness_ratio", b.stiffness_ratio);
+  b.radius_multiplier = bn->number_or("radius_multiplier", 1.0);
+  bn->require_range("radius_multiplier", b.radius_multiplier, 1e-3, 10);
+  std::string crit = bn->choice_or("criterion", {"strength", "strain", "none"}, "strength");
+  if (crit == "strain") {
+    b.criterion = BreakCriterion::strain;
+    b.tension = bn->number("tensile_strain");
+    b.shear = bn->number("shear_strain");
+    bn->require_positive("tensile_strain", b.tension);
+    bn->require_positive("shear_strain", b.shear);
+  } else if (crit == "strength") {
+    b.criterion = BreakCriterion::strength;
+    b.tension = bn->number("tensile_strength", dim::stress);
+    b.shear = bn->number("shear_strength", dim::stress);
+    bn->require_positive("tensile_strength", b.tension);
+    bn->require_positive("shear_strength", b.shear);
+  } else {
+    b.criterion = BreakCriterion::strength;
+    b.tension = b.shear = 1e300;
+  }
+  b.limit_factor = parse_bounds(*bn, "limit_range", {1, 1});
+  b.gap_tolerance = bn->number_or("gap_tolerance", b.gap_tolerance);
+  bn->require_nonnegative("gap_tolerance", b.gap_tolerance);
+}
+
+void parse_walls(const CaseNode& n, CaseConfig& c) {
+  c.wall_gap = n.number_or("gap", 0.0, dim::length);
+  const char* names[] = {"x_min", "x_max", "y_min", "y_max", "z_min", "z_max"};
+  for (int k = 0; k < 6; ++k) {
+    auto w = n.optional_child(names[k]);
+    if (!w) continue;
+    WallConfig wc;
+    wc.axis = k / 2;
+    wc.side = k % 2 ? +1 : -1;
+    if (c.dim == Dim::two && wc.axis == 2) n.fail_key(names[k], "a 2-D case has no walls in z");
+    std::string mode = w->choice_or("mode", {"fixed", "velocity", "servo"}, "fixed");
+    if (mode == "velocity") {
+      wc.mode = WallMode::velocity;
+      wc.velocity = w->number("velocity", dim::velocity);
+    } else if (mode == "servo") {
+      wc.mode = WallMode::servo;
+      wc.stress = w->number("stress", dim::stress);
+      w->require_nonnegative("stress", wc.stress);
+      wc.max_speed = w->number_or("max_speed", 0.0, dim::velocity);
+      w->require_nonnegative("max_speed", wc.max_speed);
+    }
+    c.walls.push_back(wc);
+  }
+}
+
+void parse_time(const CaseNode& n, CaseConfig& c) {
+  auto& t = c.time;
+  if (n.has("dt")) {
+    auto dn = n.child("dt");
+    if (dn.is_scalar() && n.string("dt") == "auto") t.dt = 0;
+    else {
+      t.dt = n.number("dt", dim::time);
+      n.require_positive("dt", t.dt);
+    }
+  }
+  t.safety = n.number_or("safety", 0.8);
+  n.require_range("safety", t.safety, 0.01, 1.0);
+  t.allow_unstable = n.boolean_or("allow_unstable", false);
+  t.steps = n.integer_or("steps", 0);
+  t.end_time = n.number_or("end_time", 0.0, dim::time);
+  if (t.steps < 0) n.fail_key("steps", "must be zero or positive");
+  n.require_nonnegative("end_time", t.end_time);
+}
+
+void parse_test(const CaseNode& n, CaseConfig& c) {
+  auto& t = c.test;
+  t.type = n.choice_or("type", {"none", "uniaxial", "brazilian"}, "none");
+  t.platen_speed = n.number_or("platen_speed", 0.0, dim::velocity);
+  n.require_nonnegative("platen_speed", t.platen_speed);
+  t.stop_fraction = n.number_or("stop_fraction", 0.7);
+  n.require_range("stop_fraction", t.stop_fraction, 0.0, 1.0);
+  t.max_strain = n.number_or("max_strain", 0.05);
+  n.require_range("max_strain", t.max_strain, 1e-6, 0.5);
+}
+
+}  // namespace
+
+CaseConfig parse_case(CaseDocument& doc) {
+  CaseConfig c;
+  CaseNode root = doc.root();
+  c.name = root.string_or("name", "case");
+  long long seed = root.integer_or("seed", 1);
+  if (seed < 0) root.fail_key("seed", "must be a non-negative integer");
+  c.seed = static_cast<std::uint64_t>(seed);
+  long long d = root.integer_or("dimension", 2);
+  if (d != 2 && d != 3) root.fail_key("dimension", "must be 2 or 3");
+  c.dim = d == 2 ? Dim::two : Dim::three;
+  UnitSystem u = parse_units(doc);
+  c.units = u.name();
+  parse_particles(root.child("particles"), c);
+  {
+    // Default gap tolerance: the largest gap a radius perturbation can open
+    // in a lattice (spacing 2 R hi, radii down to R lo), relative to min R.
+    const auto& rf = c.packing.radius_factor;
+    c.material.bond.gap_tolerance = 2 * (std::max(1.0, rf[1]) - rf[0]) / rf[0] + 1e-6;
+  }
+  if (auto m = root.optional_child("material")) parse_material(*m, c);
+  c.damping = root.number_or("damping", 0.7);
+  root.require_range("damping", c.damping, 0.0, 1.0);
+  c.gravity = root.vec3_or("gravity", {}, dim::acceleration);
+  if (auto w = root.optional_child("walls")) parse_walls(*w, c);
+  if (auto t = root.optional_child("time")) parse_time(*t, c);
+  if (auto t = root.optional_child("test")) parse_test(*t, c);
+  if (auto o = root.optional_child("output")) {
+    c.output.interval = o->integer_or("interval", 0);
+    if (c.output.interval < 0) o->fail_key("interval", "must be zero (automatic) or positive");
+    c.output.vtk = o->boolean_or("vtk", true);
+  }
+  if (c.time.steps == 0 && c.time.end_time == 0 && c.test.type == "none")
+    root.fail_key("time", "give time.steps or time.end_time (or a test that stops by itself)");
+  return c;
+}
+
+CaseConfig load_case_file(const std::string& path) {
+  CaseDocument doc = CaseDocument::from_file(path);
+  CaseConfig c = parse_case(doc);
+  doc.reject_unknown_keys();
+  return c;
+}
+
+}  // namespace hfdem

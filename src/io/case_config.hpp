@@ -1,0 +1,19 @@
+#pragma once
+// The case file -> CaseConfig (units converted here and nowhere else).
+// Every key is documented in docs/case-file.md.
+#include <string>
+
+#include "io/case_reader.hpp"
+#include "sim/config.hpp"
+
+namespace hfdem {
+
+// Parses the DEM part of a case. Keys of other sections (fractures, flow,
+// coupling) are left to their own parsers; call doc.reject_unknown_keys()
+// after all parsers ran.
+CaseConfig parse_case(CaseDocument& doc);
+
+// Loads a case file whole: parse, reject unknown keys. Throws InputError.
+CaseConfig load_case_file(const std::string& path);
+
+}  // namespace hfdem

@@ -1,0 +1,177 @@
+#include "io/run_output.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "core/error.hpp"
+
+namespace hfdem {
+
+namespace fs = std::filesystem;
+
+std::string unit_label(const Dimension& d, const std::string& system) {
+  if (d == dim::none) return "-";
+  struct Named { Dimension d; const char* si; const char* norm; };
+  static const Named known[] = {
+      {dim::length, "m", "d"},           {dim::time, "s", "t0"},
+      {dim::stress, "Pa", "E"},          {dim::force, "N", "E*d^2"},
+      {{2, 1, -2}, "J", "E*d^3"},        {dim::velocity, "m/s", "d/t0"},
+      {dim::density, "kg/m^3", "rho"},   {dim::flow_rate, "m^3/s", "d^3/t0"},
+  };
+  for (const auto& k : known)
+    if (k.d == d) return system == "SI" ? k.si : k.norm;
+  return system == "SI" ? d.str() : "normalised " + d.str();
+}
+
+void prepare_output_dir(const std::string& dir, bool force) {
+  if (fs::exists(dir)) {
+    if (!force) throw InputError("--out", {}, "output folder '" + dir + "' exists; pass --force to overwrite it");
+    fs::remove_all(dir);
+  }
+  fs::create_directories(fs::path(dir) / "vtk");
+}
+
+RunWriter::RunWriter(std::string dir, const CaseConfig& c)
+    : dir_(std::move(dir)), case_(c), particles_pvd_(dir_ + "/particles.pvd"), bonds_pvd_(dir_ + "/bonds.pvd") {}
+
+void RunWriter::begin(const Simulation&, const std::vector<SeriesColumn>& cols) {
+  write_file_atomic(dir_ + "/case.resolved.yaml", resolved_case_yaml(case_));
+  series_.open(dir_ + "/series.csv");
+  for (std::size_t k = 0; k < cols.size(); ++k)
+    series_ << (k ? "," : "") << cols[k].name << " [" << unit_label(cols[k].unit, case_.units) << "]";
+  series_ << "\n";
+  series_.flush();
+  series_.precision(12);
+}
+
+void RunWriter::sample(const Simulation&, const std::vector<double>& row) {
+  for (std::size_t k = 0; k < row.size(); ++k) series_ << (k ? "," : "") << row[k];
+  series_ << "\n";
+  series_.flush();
+}
+
+void RunWriter::snapshot(const Simulation& sim) {
+  if (!case_.output.vtk) return;
+  char name[64];
+  std::snprintf(name, sizeof name, "%06d", snapshot_count_++);
+  std::string pf = std::string("vtk/particles_") + name + ".vtu";
+  std::string bf = std::string("vtk/bonds_") + name + ".vtu";
+  write_particles_vtu(dir_ + "/" + pf, sim);
+  write_bonds_vtu(dir_ + "/" + bf, sim);
+  particles_pvd_.add(sim.time, pf);
+  bonds_pvd_.add(sim.time, bf);
+}
+
+void RunWriter::finish(const Simulation& sim, const RunSummary& s, const SetupReport& setup) {
+  nlohmann::json j;
+  j["case"] = case_.name;
+  j["seed"] = case_.seed;
+  j["units"] = case_.units;
+  j["dimension"] = static_cast<int>(case_.dim);
+  j["particles"] = sim.particles.size();
+  j["bonds_total"] = sim.bonds.size();
+  j["steps"] = s.steps;
+  j["time"] = s.time;
+  j["dt"] = setup.dt;
+  j["dt_critical"] = setup.dt_crit;
+  j["wall_seconds"] = s.wall_seconds;
+  j["stop_reason"] = s.stop_reason;
+  nlohmann::json fin;
+  for (std::size_t k = 0; k < s.columns.size() && k < s.final_row.size(); ++k) fin[s.columns[k].name] = s.final_row[k];
+  j["final"] = fin;
+  nlohmann::json res;
+  for (const auto& r : s.results) res[r.name] = r.value;
+  if (!s.results.empty()) j["results"] = res;
+  j["warnings"] = setup.warnings;
+  write_file_atomic(dir_ + "/summary.json", j.dump(2) + "\n");
+  if (!s.curve.empty()) {
+    std::ostringstream o;
+    o.precision(10);
+    o << "time [" << unit_label(dim::time, case_.units) << "],axial_strain [-],lateral_strain [-],axial_stress ["
+      << unit_label(dim::stress, case_.units) << "],platen_force [" << unit_label(dim::force, case_.units) << "]\n";
+    for (const auto& q : s.curve)
+      o << q.time << "," << q.axial_strain << "," << q.lateral_strain << "," << q.axial_stress << "," << q.force << "\n";
+    write_file_atomic(dir_ + "/stress_strain.csv", o.str());
+  }
+}
+
+std::string resolved_case_yaml(const CaseConfig& c) {
+  YAML::Emitter e;
+  e.SetDoublePrecision(12);
+  auto bounds = [&](const Bounds& b) { e << YAML::Flow << YAML::BeginSeq << b[0] << b[1] << YAML::EndSeq; };
+  e << YAML::Comment("hfdem resolved case: every key with its value in the run's units (" + c.units + ")");
+  e << YAML::BeginMap;
+  e << YAML::Key << "name" << YAML::Value << c.name;
+  e << YAML::Key << "seed" << YAML::Value << c.seed;
+  e << YAML::Key << "dimension" << YAML::Value << static_cast<int>(c.dim);
+  e << YAML::Key << "units" << YAML::Value << c.units;
+  e << YAML::Key << "particles" << YAML::Value << YAML::BeginMap;
+  e << YAML::Key << "packing" << YAML::Value << c.packing.type;
+  e << YAML::Key << "nx" << YAML::Value << c.packing.nx << YAML::Key << "ny" << YAML::Value << c.packing.ny
+    << YAML::Key << "nz" << YAML::Value << c.packing.nz;
+  e << YAML::Key << "radius" << YAML::Value << c.packing.radius;
+  e << YAML::Key << "radius_range" << YAML::Value;
+  bounds(c.packing.radius_factor);
+  e << YAML::Key << "shape" << YAML::Value << c.packing.shape;
+  if (c.packing.shape == "disc") e << YAML::Key << "diameter" << YAML::Value << c.packing.disc_diameter;
+  if (c.packing.type == "random") {
+    e << YAML::Key << "size" << YAML::Value << YAML::Flow << YAML::BeginSeq << c.packing.size.x << c.packing.size.y
+      << c.packing.size.z << YAML::EndSeq;
+    e << YAML::Key << "solid_fraction" << YAML::Value << c.packing.solid_fraction;
+  }
+  e << YAML::EndMap;
+  const auto& m = c.material;
+  e << YAML::Key << "material" << YAML::Value << YAML::BeginMap;
+  e << YAML::Key << "density" << YAML::Value << m.density << YAML::Key << "modulus" << YAML::Value << m.modulus;
+  e << YAML::Key << "modulus_range" << YAML::Value;
+  bounds(m.modulus_factor);
+  e << YAML::Key << "stiffness_ratio" << YAML::Value << m.stiffness_ratio << YAML::Key << "friction" << YAML::Value
+    << m.friction;
+  e << YAML::Key << "bond" << YAML::Value << YAML::BeginMap;
+  e << YAML::Key << "enabled" << YAML::Value << m.bond.enabled;
+  e << YAML::Key << "modulus" << YAML::Value << m.bond.modulus;
+  e << YAML::Key << "stiffness_ratio" << YAML::Value << m.bond.stiffness_ratio;
+  e << YAML::Key << "radius_multiplier" << YAML::Value << m.bond.radius_multiplier;
+  bool strain = m.bond.criterion == BreakCriterion::strain;
+  e << YAML::Key << "criterion" << YAML::Value << (strain ? "strain" : "strength");
+  e << YAML::Key << (strain ? "tensile_strain" : "tensile_strength") << YAML::Value << m.bond.tension;
+  e << YAML::Key << (strain ? "shear_strain" : "shear_strength") << YAML::Value << m.bond.shear;
+  e << YAML::Key << "limit_range" << YAML::Value;
+  bounds(m.bond.limit_factor);
+  e << YAML::Key << "gap_tolerance" << YAML::Value << m.bond.gap_tolerance;
+  e << YAML::EndMap << YAML::EndMap;
+  e << YAML::Key << "damping" << YAML::Value << c.damping;
+  e << YAML::Key << "gravity" << YAML::Value << YAML::Flow << YAML::BeginSeq << c.gravity.x << c.gravity.y
+    << c.gravity.z << YAML::EndSeq;
+  e << YAML::Key << "walls" << YAML::Value << YAML::BeginMap << YAML::Key << "gap" << YAML::Value << c.wall_gap;
+  const char* names[] = {"x_min", "x_max", "y_min", "y_max", "z_min", "z_max"};
+  for (const auto& w : c.walls) {
+    e << YAML::Key << names[2 * w.axis + (w.side > 0)] << YAML::Value << YAML::BeginMap;
+    const char* mode = w.mode == WallMode::fixed ? "fixed" : (w.mode == WallMode::velocity ? "velocity" : "servo");
+    e << YAML::Key << "mode" << YAML::Value << mode;
+    if (w.mode == WallMode::velocity) e << YAML::Key << "velocity" << YAML::Value << w.velocity;
+    if (w.mode == WallMode::servo)
+      e << YAML::Key << "stress" << YAML::Value << w.stress << YAML::Key << "max_speed" << YAML::Value << w.max_speed;
+    e << YAML::EndMap;
+  }
+  e << YAML::EndMap;
+  e << YAML::Key << "time" << YAML::Value << YAML::BeginMap;
+  if (c.time.dt > 0) e << YAML::Key << "dt" << YAML::Value << c.time.dt;
+  else e << YAML::Key << "dt" << YAML::Value << "auto";
+  e << YAML::Key << "safety" << YAML::Value << c.time.safety << YAML::Key << "allow_unstable" << YAML::Value
+    << c.time.allow_unstable << YAML::Key << "steps" << YAML::Value << c.time.steps << YAML::Key << "end_time"
+    << YAML::Value << c.time.end_time << YAML::EndMap;
+  e << YAML::Key << "test" << YAML::Value << YAML::BeginMap << YAML::Key << "type" << YAML::Value << c.test.type
+    << YAML::Key << "platen_speed" << YAML::Value << c.test.platen_speed << YAML::Key << "stop_fraction"
+    << YAML::Value << c.test.stop_fraction << YAML::Key << "max_strain" << YAML::Value << c.test.max_strain
+    << YAML::EndMap;
+  e << YAML::Key << "output" << YAML::Value << YAML::BeginMap << YAML::Key << "interval" << YAML::Value
+    << c.output.interval << YAML::Key << "vtk" << YAML::Value << c.output.vtk << YAML::EndMap;
+  e << YAML::EndMap;
+  return std::string(e.c_str()) + "\n";
+}
+
+}  // namespace hfdem

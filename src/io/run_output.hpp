@@ -1,0 +1,43 @@
+#pragma once
+// Everything a run writes into its output folder:
+//   series.csv        one row per output step, header "name [unit]", flushed
+//   stress_strain.csv the loading test's curve (every step), if any
+//   particles.pvd, bonds.pvd + vtk/*.vtu   ParaView time series
+//   summary.json      final values, test results, case name, seed, wall time
+//   case.resolved.yaml the case with every default filled in
+//   hfdem.log         what was printed
+#include <fstream>
+#include <memory>
+#include <string>
+
+#include "io/vtk.hpp"
+#include "sim/runner.hpp"
+
+namespace hfdem {
+
+// Unit label of a dimension in a unit system ("Pa", or "E" in normalised units).
+std::string unit_label(const Dimension& d, const std::string& system);
+
+// Creates the output folder. Throws InputError when it exists and !force.
+void prepare_output_dir(const std::string& dir, bool force);
+
+class RunWriter : public RunObserver {
+ public:
+  RunWriter(std::string dir, const CaseConfig& c);
+  void begin(const Simulation&, const std::vector<SeriesColumn>&) override;
+  void sample(const Simulation&, const std::vector<double>& row) override;
+  void snapshot(const Simulation&) override;
+  void finish(const Simulation& sim, const RunSummary& s, const SetupReport& setup);
+
+ private:
+  std::string dir_;
+  const CaseConfig& case_;
+  std::ofstream series_;
+  PvdCollection particles_pvd_, bonds_pvd_;
+  int snapshot_count_ = 0;
+};
+
+// YAML text of the resolved case (every key, defaults filled in).
+std::string resolved_case_yaml(const CaseConfig& c);
+
+}  // namespace hfdem
