@@ -29,9 +29,9 @@ void set_threads(int n) {
 }
 
 int cmd_check(const std::string& path) {
-  CaseConfig c = load_case_file(path);
+  CaseConfig c;
   Simulation sim;
-  SetupReport rep = build_simulation(c, sim);
+  SetupReport rep = load_and_build(path, c, sim);
   for (const auto& w : rep.warnings) std::cerr << "warning: " << w << "\n";
   RunControl rc = plan_run(c, sim);
   std::cout << path << ": ok. " << sim.particles.size() << " particles, " << sim.bonds.size() << " bonds, dt = " << rep.dt
@@ -41,9 +41,9 @@ int cmd_check(const std::string& path) {
 
 int cmd_run(const std::string& path, const std::string& out, bool force, bool quiet) {
   // Everything that can be wrong with the input is found before anything is written.
-  CaseConfig c = load_case_file(path);
+  CaseConfig c;
   Simulation sim;
-  SetupReport rep = build_simulation(c, sim);
+  SetupReport rep = load_and_build(path, c, sim);
   prepare_output_dir(out, force);
   Console con(quiet);
   con.open_log(out + "/hfdem.log");

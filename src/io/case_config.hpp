@@ -5,6 +5,7 @@
 
 #include "io/case_reader.hpp"
 #include "sim/config.hpp"
+#include "sim/setup.hpp"
 
 namespace hfdem {
 
@@ -15,5 +16,9 @@ CaseConfig parse_case(CaseDocument& doc);
 
 // Loads a case file whole: parse, reject unknown keys. Throws InputError.
 CaseConfig load_case_file(const std::string& path);
+
+// Loads a case and builds its simulation; an error found while building
+// (e.g. time step above stability) is reported at its key's line.
+SetupReport load_and_build(const std::string& path, CaseConfig& c, Simulation& sim);
 
 }  // namespace hfdem

@@ -99,6 +99,27 @@ void CaseDocument::reject_unknown_keys() const {
   walk(state_->doc, "");
 }
 
+SourceMark CaseDocument::locate(const std::string& key_path) const {
+  // yaml-cpp's Node::operator= assigns content, so walk with reset().
+  YAML::Node cur;
+  cur.reset(state_->doc);
+  bool found = false;
+  std::size_t start = 0;
+  while (true) {
+    std::size_t dot = key_path.find('.', start);
+    std::string key = key_path.substr(start, dot == std::string::npos ? std::string::npos : dot - start);
+    if (!cur.IsMap()) break;
+    const YAML::Node& cc = cur;
+    YAML::Node next = cc[key];
+    if (!next.IsDefined()) break;
+    cur.reset(next);
+    found = true;
+    if (dot == std::string::npos) break;
+    start = dot + 1;
+  }
+  return found ? mark_of(state_->file, cur) : SourceMark{state_->file, 0, 0};
+}
+
 SourceMark CaseNode::mark() const { return mark_of(state_->file, node_); }
 
 void CaseNode::fail(const std::string& message) const { throw InputError(path_, mark(), message); }

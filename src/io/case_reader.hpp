@@ -31,6 +31,8 @@ class CaseDocument {
   void set_units(const UnitSystem& u) { state_->units = u; }
   // Throws InputError for the first key that no lookup asked for.
   void reject_unknown_keys() const;
+  // Where a key path ("time.dt") stands in the file (line 0 if absent).
+  SourceMark locate(const std::string& key_path) const;
 
   struct State {
     std::string file;

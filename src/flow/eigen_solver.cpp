@@ -1,0 +1,236 @@
+#include "flow/eigen_solver.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <numeric>
+#include <stdexcept>
+#include <string>
+
+namespace hfdem {
+
+namespace {
+using Clock = std::chrono::steady_clock;
+double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+// Index into valuePtr() of entry (row, col) of a compressed column-major matrix.
+int value_index(const Eigen::SparseMatrix<double>& a, int row, int col) {
+  const int* inner = a.innerIndexPtr();
+  const int* begin = inner + a.outerIndexPtr()[col];
+  const int* end = inner + a.outerIndexPtr()[col + 1];
+  const int* it = std::lower_bound(begin, end, row);
+  return it != end && *it == row ? static_cast<int>(it - inner) : -1;
+}
+}  // namespace
+
+void EigenFlowSolverBase::check_inputs(const FlowNetwork& net, const FlowBoundary& bc,
+                                       std::span<const double> conductance) const {
+  const std::size_t n = net.nodes.size();
+  if (bc.pressure.size() != n || bc.source.size() != n)
+    throw std::invalid_argument("flow solve: the boundary conditions are sized for " +
+                                std::to_string(bc.pressure.size()) + " nodes, the network has " + std::to_string(n));
+  if (conductance.size() != net.segments.size())
+    throw std::invalid_argument("flow solve: " + std::to_string(conductance.size()) + " conductances for " +
+                                std::to_string(net.segments.size()) + " segments");
+  for (std::size_t s = 0; s < conductance.size(); ++s)
+    if (!(conductance[s] >= 0) || !std::isfinite(conductance[s]))
+      throw std::domain_error("flow solve: segment " + std::to_string(s) + " has conductance " +
+                              std::to_string(conductance[s]) + " (must be finite and >= 0)");
+  for (std::size_t i = 0; i < n; ++i) {
+    if (bc.is_fixed(i) && !std::isfinite(bc.pressure[i]))
+      throw std::domain_error("flow solve: node " + std::to_string(i) + " has a non-finite fixed pressure");
+    if (!std::isfinite(bc.source[i]))
+      throw std::domain_error("flow solve: node " + std::to_string(i) + " has a non-finite source rate");
+  }
+}
+
+// Components over the segments that conduct (C > 0); unknowns are the free
+// nodes of components that hold a fixed-pressure node. The others are
+// isolated: with only flux conditions their pressure is undetermined (the
+// matrix block would be singular), so they are left out and reported.
+void EigenFlowSolverBase::classify(const FlowNetwork& net, const FlowBoundary& bc,
+                                   std::span<const double> conductance, SolveReport& rep) {
+  const std::size_t n = net.nodes.size();
+  parent_.resize(n);
+  std::iota(parent_.begin(), parent_.end(), 0);
+  auto find = [&](int x) {
+    while (parent_[x] != x) x = parent_[x] = parent_[parent_[x]];
+    return x;
+  };
+  for (std::size_t s = 0; s < net.segments.size(); ++s) {
+    if (!(conductance[s] > 0)) continue;
+    const int ra = find(net.segments[s].a), rb = find(net.segments[s].b);
+    if (ra != rb) parent_[std::max(ra, rb)] = std::min(ra, rb);
+  }
+  root_fixed_.assign(n, 0);
+  for (std::size_t i = 0; i < n; ++i)
+    if (bc.is_fixed(i)) root_fixed_[find(static_cast<int>(i))] = 1;
+  next_unknown_.resize(n);
+  int rows = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const int root = find(static_cast<int>(i));
+    if (root == static_cast<int>(i)) {
+      ++rep.clusters;
+      rep.clusters_isolated += root_fixed_[root] == 0;
+    }
+    if (bc.is_fixed(i)) {
+      next_unknown_[i] = -1;
+      ++rep.fixed_nodes;
+      rep.ignored_fixed_source += std::abs(bc.source[i]);
+    } else if (root_fixed_[root]) {
+      next_unknown_[i] = rows++;
+    } else {
+      next_unknown_[i] = -1;
+      ++rep.nodes_isolated;
+      rep.isolated_source += std::abs(bc.source[i]);
+    }
+  }
+  rep.unknowns = static_cast<std::size_t>(rows);
+}
+
+bool EigenFlowSolverBase::same_topology(const FlowNetwork& net) const {
+  if (!have_pattern_ || unknown_ != next_unknown_ || seg_ends_.size() != net.segments.size()) return false;
+  for (std::size_t s = 0; s < seg_ends_.size(); ++s)
+    if (seg_ends_[s].first != net.segments[s].a || seg_ends_[s].second != net.segments[s].b) return false;
+  return true;
+}
+
+void EigenFlowSolverBase::build_pattern(const FlowNetwork& net) {
+  unknown_ = next_unknown_;
+  seg_ends_.resize(net.segments.size());
+  const int rows = static_cast<int>(std::count_if(unknown_.begin(), unknown_.end(), [](int u) { return u >= 0; }));
+  std::vector<Eigen::Triplet<double>> entries;
+  entries.reserve(static_cast<std::size_t>(rows) + 2 * net.segments.size());
+  for (int r = 0; r < rows; ++r) entries.emplace_back(r, r, 1.0);
+  for (std::size_t s = 0; s < net.segments.size(); ++s) {
+    const FlowSegment& seg = net.segments[s];
+    seg_ends_[s] = {seg.a, seg.b};
+    const int ua = unknown_[seg.a], ub = unknown_[seg.b];
+    if (ua >= 0 && ub >= 0 && ua != ub) {
+      entries.emplace_back(ua, ub, 1.0);
+      entries.emplace_back(ub, ua, 1.0);
+    }
+  }
+  a_.resize(rows, rows);
+  a_.setFromTriplets(entries.begin(), entries.end());
+  a_.makeCompressed();
+  slot_.assign(4 * net.segments.size(), -1);
+  for (std::size_t s = 0; s < net.segments.size(); ++s) {
+    const int ua = unknown_[net.segments[s].a], ub = unknown_[net.segments[s].b];
+    if (ua >= 0 && ua == ub) continue;  // a loop carries no flow
+    if (ua >= 0) slot_[4 * s + 0] = value_index(a_, ua, ua);
+    if (ub >= 0) slot_[4 * s + 1] = value_index(a_, ub, ub);
+    if (ua >= 0 && ub >= 0) {
+      slot_[4 * s + 2] = value_index(a_, ua, ub);
+      slot_[4 * s + 3] = value_index(a_, ub, ua);
+    }
+  }
+  b_.resize(rows);
+  x_.resize(rows);
+  r_.resize(rows);
+  have_pattern_ = true;
+}
+
+// T_ii = sum_s C_s, T_ij = -C_s (eq. 20); q^_i = q_i^s + sum_k C_ik p_k over
+// fixed neighbours k (eq. 21).
+void EigenFlowSolverBase::assemble(const FlowNetwork& net, const FlowBoundary& bc,
+                                   std::span<const double> conductance) {
+  double* v = a_.valuePtr();
+  std::fill_n(v, a_.nonZeros(), 0.0);
+  b_.setZero();
+  for (std::size_t i = 0; i < unknown_.size(); ++i)
+    if (unknown_[i] >= 0) b_[unknown_[i]] += bc.source[i];
+  for (std::size_t s = 0; s < net.segments.size(); ++s) {
+    const double c = conductance[s];
+    const int* slot = &slot_[4 * s];
+    const FlowSegment& seg = net.segments[s];
+    const int ua = unknown_[seg.a], ub = unknown_[seg.b];
+    if (slot[0] >= 0) v[slot[0]] += c;
+    if (slot[1] >= 0) v[slot[1]] += c;
+    if (slot[2] >= 0) {
+      v[slot[2]] -= c;
+      v[slot[3]] -= c;
+    }
+    if (ua >= 0 && ub < 0 && bc.is_fixed(seg.b)) b_[ua] += c * bc.pressure[seg.b];
+    if (ub >= 0 && ua < 0 && bc.is_fixed(seg.a)) b_[ub] += c * bc.pressure[seg.a];
+  }
+}
+
+SolveReport EigenFlowSolverBase::solve(const FlowNetwork& net, const FlowBoundary& bc,
+                                       std::span<const double> conductance, std::vector<double>& pressure) {
+  const auto t_setup = Clock::now();
+  check_inputs(net, bc, conductance);
+  SolveReport rep;
+  rep.solver = name();
+  classify(net, bc, conductance, rep);
+  if (!same_topology(net)) {
+    build_pattern(net);
+    if (a_.rows() > 0) analyze(a_);
+    rep.pattern_rebuilt = true;
+  }
+  rep.setup_s = seconds_since(t_setup);
+
+  const auto t_assemble = Clock::now();
+  assemble(net, bc, conductance);
+  rep.assemble_s = seconds_since(t_assemble);
+
+  const std::size_t n = net.nodes.size();
+  const bool guess = pressure.size() == n;
+  rep.converged = true;
+  if (a_.rows() > 0) {
+    const auto t_factor = Clock::now();
+    rep.converged = factorize(a_);
+    rep.factorize_s = seconds_since(t_factor);
+    const auto t_solve = Clock::now();
+    for (std::size_t i = 0; i < n; ++i)
+      if (unknown_[i] >= 0) x_[unknown_[i]] = guess && std::isfinite(pressure[i]) ? pressure[i] : 0.0;
+    if (rep.converged) rep.converged = solve_system(b_, x_, rep.iterations);
+    r_.noalias() = a_ * x_;
+    r_ = b_ - r_;
+    const double bn = b_.norm();
+    rep.residual = bn > 0 ? r_.norm() / bn : r_.norm();
+    if (!std::isfinite(rep.residual)) rep.converged = false;
+    rep.solve_s = seconds_since(t_solve);
+  }
+  pressure.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    if (bc.is_fixed(i)) pressure[i] = bc.pressure[i];
+    else if (unknown_[i] >= 0) pressure[i] = x_[unknown_[i]];
+    else pressure[i] = std::numeric_limits<double>::quiet_NaN();
+  }
+  return rep;
+}
+
+bool LdltFlowSolver::factorize(const Eigen::SparseMatrix<double>& a) {
+  ldlt_.factorize(a);
+  return ldlt_.info() == Eigen::Success;
+}
+
+bool LdltFlowSolver::solve_system(const Eigen::VectorXd& b, Eigen::VectorXd& x, int& iterations) {
+  x = ldlt_.solve(b);
+  iterations = 0;
+  return ldlt_.info() == Eigen::Success;
+}
+
+bool CgFlowSolver::factorize(const Eigen::SparseMatrix<double>& a) {
+  cg_.factorize(a);
+  return cg_.info() == Eigen::Success;
+}
+
+bool CgFlowSolver::solve_system(const Eigen::VectorXd& b, Eigen::VectorXd& x, int& iterations) {
+  cg_.setTolerance(options_.tolerance);
+  cg_.setMaxIterations(options_.max_iterations > 0 ? options_.max_iterations : 2 * static_cast<int>(b.size()));
+  guess_ = x;
+  x = cg_.solveWithGuess(b, guess_);
+  iterations = static_cast<int>(cg_.iterations());
+  return cg_.info() == Eigen::Success;
+}
+
+std::unique_ptr<FlowSolver> make_flow_solver(const std::string& name, const CgOptions& cg) {
+  if (name == "ldlt") return std::make_unique<LdltFlowSolver>();
+  if (name == "cg") return std::make_unique<CgFlowSolver>(cg);
+  throw std::invalid_argument("unknown flow solver '" + name + "' (expected ldlt or cg)");
+}
+
+}  // namespace hfdem

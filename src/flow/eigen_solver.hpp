@@ -1,0 +1,88 @@
+#pragma once
+// Eigen implementations of FlowSolver. The transmissivity matrix of the
+// unknowns is assembled symmetric (both triangles stored) with Dirichlet
+// nodes eliminated to the right-hand side. Its sparsity pattern, the map from
+// every segment to its matrix entries, and the symbolic analysis are kept
+// between calls and rebuilt only when the network topology, the set of
+// fixed nodes or the set of isolated components changes; a call with new
+// apertures only refills values, refactorises and solves, in preallocated
+// buffers (Eigen's factorisations still allocate their own temporaries).
+#include <Eigen/IterativeLinearSolvers>
+#include <Eigen/SparseCholesky>
+#include <Eigen/SparseCore>
+
+#include "flow/solver.hpp"
+
+namespace hfdem {
+
+class EigenFlowSolverBase : public FlowSolver {
+ public:
+  SolveReport solve(const FlowNetwork& net, const FlowBoundary& bc, std::span<const double> conductance,
+                    std::vector<double>& pressure) final;
+
+  // The last assembled system (rows = unknowns), for inspection and tests.
+  const Eigen::SparseMatrix<double>& matrix() const { return a_; }
+  const Eigen::VectorXd& rhs() const { return b_; }
+  // Row of each node in the system, -1 for fixed and isolated nodes.
+  const std::vector<int>& unknown_index() const { return unknown_; }
+
+ protected:
+  virtual void analyze(const Eigen::SparseMatrix<double>& a) = 0;    // new pattern
+  virtual bool factorize(const Eigen::SparseMatrix<double>& a) = 0;  // new values
+  // x holds the initial guess on entry; returns convergence.
+  virtual bool solve_system(const Eigen::VectorXd& b, Eigen::VectorXd& x, int& iterations) = 0;
+
+ private:
+  void check_inputs(const FlowNetwork& net, const FlowBoundary& bc, std::span<const double> conductance) const;
+  void classify(const FlowNetwork& net, const FlowBoundary& bc, std::span<const double> conductance,
+                SolveReport& report);
+  bool same_topology(const FlowNetwork& net) const;
+  void build_pattern(const FlowNetwork& net);
+  void assemble(const FlowNetwork& net, const FlowBoundary& bc, std::span<const double> conductance);
+
+  // Scratch and cached state (sized once per topology).
+  std::vector<int> parent_, root_fixed_, next_unknown_;
+  std::vector<int> unknown_;                  // node -> row, for the current pattern
+  std::vector<std::pair<int, int>> seg_ends_; // segment ends of the current pattern
+  std::vector<int> slot_;                     // 4 per segment: value index of (a,a), (b,b), (a,b), (b,a) or -1
+  Eigen::SparseMatrix<double> a_;
+  Eigen::VectorXd b_, x_, r_;
+  bool have_pattern_ = false;
+};
+
+// Sparse LDL^T (Cholesky) with AMD ordering: exact to round-off.
+class LdltFlowSolver final : public EigenFlowSolverBase {
+ public:
+  std::string name() const override { return "eigen-ldlt"; }
+
+ protected:
+  void analyze(const Eigen::SparseMatrix<double>& a) override { ldlt_.analyzePattern(a); }
+  bool factorize(const Eigen::SparseMatrix<double>& a) override;
+  bool solve_system(const Eigen::VectorXd& b, Eigen::VectorXd& x, int& iterations) override;
+
+ private:
+  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower, Eigen::AMDOrdering<int>> ldlt_;
+};
+
+// Conjugate gradients preconditioned by incomplete Cholesky, started from
+// the pressures passed in (the last step's solution in a coupled run).
+class CgFlowSolver final : public EigenFlowSolverBase {
+ public:
+  explicit CgFlowSolver(CgOptions options = {}) : options_(options) {}
+  std::string name() const override { return "eigen-cg-ichol"; }
+  const CgOptions& options() const { return options_; }
+
+ protected:
+  void analyze(const Eigen::SparseMatrix<double>& a) override { cg_.analyzePattern(a); }
+  bool factorize(const Eigen::SparseMatrix<double>& a) override;
+  bool solve_system(const Eigen::VectorXd& b, Eigen::VectorXd& x, int& iterations) override;
+
+ private:
+  CgOptions options_;
+  Eigen::ConjugateGradient<Eigen::SparseMatrix<double>, Eigen::Lower | Eigen::Upper,
+                           Eigen::IncompleteCholesky<double, Eigen::Lower, Eigen::AMDOrdering<int>>>
+      cg_;
+  Eigen::VectorXd guess_;
+};
+
+}  // namespace hfdem

@@ -1,0 +1,96 @@
+#pragma once
+// The standalone network-flow run (`hfdem flow CASE.yaml --out DIR`) and the
+// parsers of the case-file sections it reads: units, domain, fluid,
+// fractures, flow. Each section parser takes the CaseNode of its section so
+// that coupled cases reuse them. Keys, units and defaults: docs/flow.md.
+#include <string>
+#include <vector>
+
+#include "core/units.hpp"
+#include "flow/eigen_solver.hpp"
+#include "flow/laws.hpp"
+#include "flow/network.hpp"
+#include "flow/steady_flow.hpp"
+#include "fractures/fracture.hpp"
+#include "io/case_reader.hpp"
+
+namespace hfdem {
+
+struct SideCondition {
+  BoundarySide side = side_none;
+  double pressure = 0.0;
+};
+
+enum class WellControl { pressure, rate };
+enum class WellAttach { nearest_node, segment };
+
+struct WellSpec {
+  Vec3 position;
+  WellControl control = WellControl::pressure;
+  double value = 0.0;  // pressure, or rate (volume / time; + injection)
+  WellAttach attach = WellAttach::nearest_node;
+  std::string key_path;
+  SourceMark mark;
+};
+
+struct FlowSettings {
+  std::string solver = "ldlt";  // ldlt | cg
+  CgOptions cg;
+  std::vector<SideCondition> sides;  // fixed-pressure sides
+  std::vector<WellSpec> wells;
+  NetworkOptions network;
+  std::string key_path = "flow";
+  SourceMark mark;
+};
+// All four sides at p = 0, LDL^T solver, no wells.
+FlowSettings default_flow_settings();
+
+struct DomainConfig {
+  DomainBox box;
+  double thickness = 1.0;  // W: out-of-plane thickness of the 2-D domain
+};
+
+struct FlowCaseConfig {
+  UnitSystem units = UnitSystem::normalised_without_reference();
+  DomainConfig domain;
+  FluidProperties fluid;
+  FractureSet fractures;
+  FlowSettings flow;
+  std::string case_file;
+};
+
+// `units: SI | normalised` or `units: {system: normalised, reference: {length:,
+// stress:, density:}}` (reference values in SI, with or without units).
+// Independent of the document's current units, so it may be called again.
+UnitSystem parse_units(CaseNode root);
+DomainConfig parse_domain(CaseNode domain);
+FluidProperties parse_fluid(CaseNode fluid);
+// `base_dir`: where relative CSV paths start (the case file's folder).
+FractureSet parse_fractures(CaseNode fractures, const DomainBox& domain, const std::string& base_dir);
+FlowSettings parse_flow(CaseNode flow, const FluidProperties& fluid);
+
+// Parses units, domain, fluid, fractures and flow from the root. The caller
+// must have called CaseDocument::set_units(parse_units(root)) first, so that
+// quantities with units convert into the run's system.
+FlowCaseConfig parse_flow_case(CaseNode root);
+// Reads a case file: units first, then the sections, then unknown keys are rejected.
+FlowCaseConfig load_flow_case(const std::string& path);
+
+// The network with wells attached and boundary conditions set.
+struct FlowProblem {
+  FlowNetwork network;
+  FlowBoundary boundary;
+  NetworkBuildReport build;
+  std::vector<int> well_nodes;          // node of each well
+  std::vector<double> well_distance;    // distance from the well position to its node
+};
+// Throws InputError for a network without nodes, or without a fixed-pressure node.
+FlowProblem setup_flow_problem(const FlowCaseConfig& config);
+
+// `hfdem flow CASE --out DIR [--force]`: parse, build, solve, write
+// nodes.csv, segments.csv, network.vtp and flow_summary.json into out_dir,
+// print a mass-balance report. Returns 0, or 1 when the solver did not
+// converge. Throws InputError for bad input or an existing out_dir without force.
+int run_flow_command(const std::string& case_path, const std::string& out_dir, bool force);
+
+}  // namespace hfdem
