@@ -1,0 +1,7 @@
+name: small
+seed: 3
+dimension: 2
+units: normalised
+particles: 5
+time:
+  steps: 5

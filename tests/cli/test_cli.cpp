@@ -1,0 +1,132 @@
+// The command line end to end: exit codes, error messages, nothing written
+// on bad input, outputs readable by VTK, determinism.
+#include <gtest/gtest.h>
+
+#include <sys/wait.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+
+namespace fs = std::filesystem;
+
+namespace {
+const std::string kExe = std::string(HFDEM_BINARY_DIR) + "/hfdem";
+const std::string kDir = HFDEM_CLI_DIR;
+
+struct Result {
+  int status;
+  std::string output;
+};
+
+Result run(const std::string& args) {
+  std::string cmd = kExe + " " + args + " 2>&1";
+  FILE* p = popen(cmd.c_str(), "r");
+  std::string out;
+  std::array<char, 4096> buf{};
+  while (p && fgets(buf.data(), buf.size(), p)) out += buf.data();
+  int st = p ? pclose(p) : -1;
+  return {WIFEXITED(st) ? WEXITSTATUS(st) : -1, out};
+}
+
+std::string slurp(const fs::path& p) {
+  std::ifstream f(p, std::ios::binary);
+  std::stringstream s;
+  s << f.rdbuf();
+  return s.str();
+}
+
+fs::path scratch(const std::string& name) {
+  fs::path d = fs::path(HFDEM_BINARY_DIR) / "test_cli_scratch" / name;
+  fs::remove_all(d);
+  fs::create_directories(d.parent_path());
+  return d;
+}
+}  // namespace
+
+TEST(Cli, MalformedCorpusExitsTwoWithMessageAndWritesNothing) {
+  int n = 0;
+  std::vector<fs::path> files;
+  for (const auto& e : fs::directory_iterator(kDir + "/malformed"))
+    if (e.path().extension() == ".yaml") files.push_back(e.path());
+  std::sort(files.begin(), files.end());
+  for (const auto& f : files) {
+    std::string expect = slurp(f.string() + ".expect");
+    while (!expect.empty() && (expect.back() == '\n' || expect.back() == '\r')) expect.pop_back();
+    fs::path out = scratch("malformed_" + f.stem().string());
+    Result r = run("run " + f.string() + " --out " + out.string());
+    EXPECT_EQ(r.status, 2) << f << "\n" << r.output;
+    EXPECT_NE(r.output.find(expect), std::string::npos) << f << ": expected '" << expect << "' in:\n" << r.output;
+    EXPECT_NE(r.output.find("error: "), std::string::npos) << f;
+    EXPECT_FALSE(fs::exists(out)) << f << ": wrote output on bad input";
+    Result c = run("check " + f.string());
+    EXPECT_EQ(c.status, 2) << f;
+    ++n;
+  }
+  EXPECT_GE(n, 30);
+}
+
+TEST(Cli, ErrorNamesFileLineAndKey) {
+  Result r = run("check " + kDir + "/malformed/unknown_nested_key.yaml");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.output.find("unknown_nested_key.yaml:15:3: 'material.fricton'"), std::string::npos) << r.output;
+}
+
+TEST(Cli, VersionHelpAndMissingFile) {
+  EXPECT_EQ(run("--version").status, 0);
+  EXPECT_EQ(run("--help").status, 0);
+  Result r = run("run /nonexistent/case.yaml --out " + scratch("missing").string());
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.output.find("cannot open"), std::string::npos);
+  EXPECT_EQ(run("frobnicate").status, 2);
+}
+
+TEST(Cli, RunWritesOutputsThatVtkReads) {
+  fs::path out = scratch("valid");
+  Result r = run("run " + kDir + "/valid_small.yaml --out " + out.string() + " --quiet");
+  ASSERT_EQ(r.status, 0) << r.output;
+  for (const char* f : {"series.csv", "summary.json", "particles.pvd", "bonds.pvd", "case.resolved.yaml", "hfdem.log"})
+    EXPECT_TRUE(fs::exists(out / f)) << f;
+  auto j = nlohmann::json::parse(slurp(out / "summary.json"));
+  EXPECT_EQ(j["particles"], 48);
+  EXPECT_EQ(j["steps"], 50);
+  EXPECT_EQ(j["case"], "small");
+  EXPECT_EQ(j["seed"], 3);
+  // Header names each column and its unit.
+  std::string header = slurp(out / "series.csv").substr(0, 200);
+  EXPECT_EQ(header.rfind("step [-],time [t0],kinetic_energy [E*d^3]", 0), 0u) << header;
+  // The resolved case is itself a valid case that gives the same run.
+  fs::path out2 = scratch("valid_resolved");
+  Result r2 = run("run " + (out / "case.resolved.yaml").string() + " --out " + out2.string() + " --quiet");
+  ASSERT_EQ(r2.status, 0) << r2.output;
+  EXPECT_EQ(slurp(out / "series.csv"), slurp(out2 / "series.csv"));
+  // A real VTK client reads what we wrote and agrees with summary.json.
+  // valid_small.yaml: radius 0.5 x U(0.94, 1.06)
+  std::string cmd = "/usr/bin/python3 " + kDir + "/read_vtk.py " + out.string() + " 0.47 0.53 2>&1";
+  int st = std::system(cmd.c_str());
+  EXPECT_TRUE(WIFEXITED(st) && WEXITSTATUS(st) == 0) << cmd;
+}
+
+TEST(Cli, ExistingOutputNeedsForce) {
+  fs::path out = scratch("exists");
+  fs::create_directories(out);
+  std::ofstream(out / "keep.txt") << "mine";
+  Result r = run("run " + kDir + "/valid_small.yaml --out " + out.string());
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.output.find("--force"), std::string::npos);
+  EXPECT_TRUE(fs::exists(out / "keep.txt"));
+  EXPECT_EQ(run("run " + kDir + "/valid_small.yaml --quiet --force --out " + out.string()).status, 0);
+  EXPECT_FALSE(fs::exists(out / "keep.txt"));
+}
+
+TEST(Cli, SameCaseSameSeedBitIdentical) {
+  fs::path a = scratch("det_a"), b = scratch("det_b");
+  ASSERT_EQ(run("run " + kDir + "/valid_small.yaml --quiet --out " + a.string()).status, 0);
+  ASSERT_EQ(run("run " + kDir + "/valid_small.yaml --quiet --threads 2 --out " + b.string()).status, 0);
+  EXPECT_EQ(slurp(a / "series.csv"), slurp(b / "series.csv"));
+  EXPECT_EQ(slurp(a / "vtk/particles_000001.vtu"), slurp(b / "vtk/particles_000001.vtu"));
+}
