@@ -1,0 +1,1 @@
+hfdem_test(test_coupling_laws unit hfdem_lib test_coupling_laws.cpp)
