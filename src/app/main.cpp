@@ -12,7 +12,8 @@
 #include "app/progress.hpp"
 #include "bench/bench_dem.hpp"
 #include "core/error.hpp"
-#include "io/case_config.hpp"
+#include "io/coupled_case.hpp"
+#include "io/flow_case.hpp"
 #include "io/run_output.hpp"
 #include "sim/setup.hpp"
 
@@ -28,30 +29,38 @@ void set_threads(int n) {
 #endif
 }
 
+std::string describe(const BuiltCase& b) {
+  std::string s = std::to_string(b.sim.particles.size()) + " particles, " + std::to_string(b.sim.bonds.size()) +
+                  " bonds";
+  if (b.coupling)
+    s += " (" + std::to_string(b.setup.bonds_cut) + " cut by " + std::to_string(b.flow.fractures.size()) +
+         " fractures), network of " + std::to_string(b.coupling->network().nodes.size()) + " nodes and " +
+         std::to_string(b.coupling->network().segments.size()) + " segments";
+  return s;
+}
+
 int cmd_check(const std::string& path) {
-  CaseConfig c;
-  Simulation sim;
-  SetupReport rep = load_and_build(path, c, sim);
-  for (const auto& w : rep.warnings) std::cerr << "warning: " << w << "\n";
-  RunControl rc = plan_run(c, sim);
-  std::cout << path << ": ok. " << sim.particles.size() << " particles, " << sim.bonds.size() << " bonds, dt = " << rep.dt
-            << " (critical estimate " << rep.dt_crit << "), up to " << rc.max_steps << " steps\n";
+  auto b = load_case(path);
+  for (const auto& w : b->setup.warnings) std::cerr << "warning: " << w << "\n";
+  RunControl rc = plan_run(b->config, b->sim);
+  std::cout << path << ": ok. " << describe(*b) << ", dt = " << b->setup.dt << " (critical estimate "
+            << b->setup.dt_crit << "), up to " << rc.max_steps << " steps" << std::endl;
   return 0;
 }
 
 int cmd_run(const std::string& path, const std::string& out, bool force, bool quiet) {
   // Everything that can be wrong with the input is found before anything is written.
-  CaseConfig c;
-  Simulation sim;
-  SetupReport rep = load_and_build(path, c, sim);
+  auto built = load_case(path);
+  const CaseConfig& c = built->config;
+  Simulation& sim = built->sim;
+  const SetupReport& rep = built->setup;
   prepare_output_dir(out, force);
   Console con(quiet);
   con.open_log(out + "/hfdem.log");
   for (const auto& w : rep.warnings) con.warn("warning: " + w);
-  con.say("hfdem " HFDEM_VERSION ": case '" + c.name + "' (" + path + "), " + std::to_string(sim.particles.size()) +
-          " particles, " + std::to_string(sim.bonds.size()) + " bonds, dt = " + std::to_string(rep.dt) + " (" +
-          c.units + " units)");
-  RunWriter writer(out, c);
+  con.say("hfdem " HFDEM_VERSION ": case '" + c.name + "' (" + path + "), " + describe(*built) +
+          ", dt = " + std::to_string(rep.dt) + " (" + c.units + " units)");
+  RunWriter writer(out, c, built->coupling.get());
   ProgressWriter pw(writer, con);
   RunSummary s;
   try {
@@ -100,6 +109,11 @@ int main(int argc, char** argv) {
   auto* check = app.add_subcommand("check", "validate a case (keys, units, time-step stability) without running it");
   check->add_option("case", case_path, "case file (YAML)")->required();
 
+  auto* flow = app.add_subcommand("flow", "steady flow in a fracture network alone (no particles)");
+  flow->add_option("case", case_path, "case file (YAML)")->required();
+  flow->add_option("--out", out_dir, "output folder (default: runs/<case name>)");
+  flow->add_flag("--force", force, "overwrite an existing output folder");
+
   auto* plot = app.add_subcommand("plot", "render the figures of a run folder as PNG");
   plot->add_option("dir", plot_dir, "run output folder")->required();
 
@@ -125,6 +139,10 @@ int main(int argc, char** argv) {
       return cmd_run(case_path, out_dir, force, quiet);
     }
     if (*check) return cmd_check(case_path);
+    if (*flow) {
+      if (out_dir.empty()) out_dir = "runs/" + std::filesystem::path(case_path).stem().string();
+      return run_flow_command(case_path, out_dir, force);
+    }
     if (*plot) return cmd_plot(plot_dir);
     if (*bench) return bench_dem_main(nx, ny, nz, threads > 0 ? threads : 1, steps);
   } catch (const InputError& e) {

@@ -30,6 +30,8 @@ class ProgressWriter : public RunObserver {
   void sample(const Simulation& s, const std::vector<double>& row) override { writer_.sample(s, row); }
   void snapshot(const Simulation& s) override { writer_.snapshot(s); }
   void progress(const Simulation& s, double fraction) override;
+  void extra_columns(std::vector<SeriesColumn>& c) const override { writer_.extra_columns(c); }
+  void extra_values(const Simulation& s, std::vector<double>& r) const override { writer_.extra_values(s, r); }
   void done();
 
  private:

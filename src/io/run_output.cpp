@@ -2,11 +2,16 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "core/error.hpp"
+#include "coupling/coupling.hpp"
+#include "io/flow_output.hpp"
 
 namespace hfdem {
 
@@ -34,8 +39,63 @@ void prepare_output_dir(const std::string& dir, bool force) {
   fs::create_directories(fs::path(dir) / "vtk");
 }
 
-RunWriter::RunWriter(std::string dir, const CaseConfig& c)
-    : dir_(std::move(dir)), case_(c), particles_pvd_(dir_ + "/particles.pvd"), bonds_pvd_(dir_ + "/bonds.pvd") {}
+RunWriter::RunWriter(std::string dir, const CaseConfig& c, const HydroCoupling* coupling)
+    : dir_(std::move(dir)), case_(c), particles_pvd_(dir_ + "/particles.pvd"), bonds_pvd_(dir_ + "/bonds.pvd"),
+      network_pvd_(dir_ + "/network.pvd"), coupling_(coupling) {
+  if (coupling_) fs::create_directories(fs::path(dir_) / "maps");
+}
+
+void RunWriter::extra_columns(std::vector<SeriesColumn>& cols) const {
+  if (!coupling_) return;
+  cols.push_back({"mean_aperture_ratio", dim::none});
+  cols.push_back({"permeability_ratio", dim::none});
+  cols.push_back({"injection_rate", dim::flow_rate});
+  cols.push_back({"mass_balance_relative", dim::none});
+}
+
+void RunWriter::extra_values(const Simulation&, std::vector<double>& row) const {
+  if (!coupling_) return;
+  const auto& sol = coupling_->solution();
+  row.insert(row.end(), {sol.ratios.mean_aperture, sol.ratios.permeability, coupling_->injection_rate(),
+                         sol.balance.mass_balance_relative});
+}
+
+void RunWriter::write_heads(const std::string& name) const {
+  const auto& net = coupling_->network();
+  const auto& sol = coupling_->solution();
+  const bool head = std::any_of(sol.head.begin(), sol.head.end(), [](double h) { return std::isfinite(h); });
+  std::ostringstream o;
+  o.precision(10);
+  o << "x [" << unit_label(dim::length, case_.units) << "],y [" << unit_label(dim::length, case_.units) << "],"
+    << (head ? "head [" + unit_label(dim::length, case_.units) : "pressure [" + unit_label(dim::stress, case_.units))
+    << "],aperture [" << unit_label(dim::length, case_.units) << "]\n";
+  for (std::size_t k = 0; k < net.nodes.size(); ++k) {
+    double v = head ? sol.head[k] : sol.pressure[k];
+    if (!std::isfinite(v)) continue;
+    o << net.nodes[k].position.x << "," << net.nodes[k].position.y << "," << v << "," << net.nodes[k].aperture << "\n";
+  }
+  write_file_atomic(dir_ + "/maps/" + name + ".csv", o.str());
+}
+
+void RunWriter::write_maps(const Simulation& sim, const std::string& tag) const {
+  const auto& p = sim.particles;
+  const std::string L = unit_label(dim::length, case_.units);
+  for (int axis = 0; axis < 2; ++axis) {
+    std::ostringstream o;
+    o.precision(10);
+    o << "x [" << L << "],y [" << L << "],displacement_" << (axis ? "y" : "x") << " [" << L << "]\n";
+    for (std::size_t i = 0; i < p.size(); ++i) o << p.x[i].x << "," << p.x[i].y << "," << p.displacement(i)[axis] << "\n";
+    write_file_atomic(dir_ + "/maps/displacement_" + (axis ? "y_" : "x_") + tag + ".csv", o.str());
+  }
+  std::ostringstream o;
+  o.precision(10);
+  o << "x [" << L << "],y [" << L << "],status [-]\n";
+  for (std::size_t k = 0; k < sim.bonds.size(); ++k) {
+    Vec3 c = (p.x[sim.bonds.i[k]] + p.x[sim.bonds.j[k]]) * 0.5;
+    o << c.x << "," << c.y << "," << static_cast<int>(sim.bonds.status[k]) << "\n";
+  }
+  write_file_atomic(dir_ + "/maps/bonds_" + tag + ".csv", o.str());
+}
 
 void RunWriter::begin(const Simulation&, const std::vector<SeriesColumn>& cols) {
   write_file_atomic(dir_ + "/case.resolved.yaml", resolved_case_yaml(case_));
@@ -47,10 +107,22 @@ void RunWriter::begin(const Simulation&, const std::vector<SeriesColumn>& cols) 
   series_.precision(12);
 }
 
-void RunWriter::sample(const Simulation&, const std::vector<double>& row) {
+void RunWriter::sample(const Simulation& sim, const std::vector<double>& row) {
   for (std::size_t k = 0; k < row.size(); ++k) series_ << (k ? "," : "") << row[k];
   series_ << "\n";
   series_.flush();
+  if (!coupling_) return;
+  if (!heads_first_written_ && sim.step_count >= 1) {
+    write_heads("heads_first_step");
+    heads_first_written_ = true;
+  }
+  // Maps at the first output step at or after each requested time.
+  while (maps_written_ < case_.output.maps_at.size() && sim.time >= case_.output.maps_at[maps_written_] * (1 - 1e-12)) {
+    char tag[32];
+    std::snprintf(tag, sizeof tag, "t%g", case_.output.maps_at[maps_written_]);
+    write_maps(sim, tag);
+    ++maps_written_;
+  }
 }
 
 void RunWriter::snapshot(const Simulation& sim) {
@@ -63,6 +135,13 @@ void RunWriter::snapshot(const Simulation& sim) {
   write_bonds_vtu(dir_ + "/" + bf, sim);
   particles_pvd_.add(sim.time, pf);
   bonds_pvd_.add(sim.time, bf);
+  if (coupling_) {
+    std::string nf = std::string("vtk/network_") + name + ".vtp";
+    std::ostringstream o;
+    write_network_vtp(o, coupling_->network(), coupling_->boundary(), coupling_->solution());
+    write_file_atomic(dir_ + "/" + nf, o.str());
+    network_pvd_.add(sim.time, nf);
+  }
 }
 
 void RunWriter::finish(const Simulation& sim, const RunSummary& s, const SetupReport& setup) {
@@ -86,6 +165,20 @@ void RunWriter::finish(const Simulation& sim, const RunSummary& s, const SetupRe
   for (const auto& r : s.results) res[r.name] = r.value;
   if (!s.results.empty()) j["results"] = res;
   j["warnings"] = setup.warnings;
+  j["bonds_cut_by_fractures"] = setup.bonds_cut;
+  if (coupling_) {
+    const auto& sol = coupling_->solution();
+    nlohmann::json f;
+    f["nodes"] = coupling_->network().nodes.size();
+    f["segments"] = coupling_->network().segments.size();
+    f["solver"] = sol.report.solver;
+    f["solves"] = coupling_->solves();
+    f["worst_mass_balance_relative"] = coupling_->worst_mass_balance();
+    f["clusters_isolated"] = sol.report.clusters_isolated;
+    j["flow"] = f;
+    write_heads("heads_final");
+    write_maps(sim, "final");
+  }
   write_file_atomic(dir_ + "/summary.json", j.dump(2) + "\n");
   if (!s.curve.empty()) {
     std::ostringstream o;

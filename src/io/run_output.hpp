@@ -4,6 +4,8 @@
 //   stress_strain.csv the loading test's curve (every step), if any
 //   particles.pvd, bonds.pvd + vtk/*.vtu   ParaView time series
 //   summary.json      final values, test results, case name, seed, wall time
+//   network.pvd + vtk/network_*.vtp, maps/*.csv   coupled runs: the network
+//                     (heads, apertures, flows) and the paper's figure data
 //   case.resolved.yaml the case with every default filled in
 //   hfdem.log         what was printed
 #include <fstream>
@@ -21,20 +23,30 @@ std::string unit_label(const Dimension& d, const std::string& system);
 // Creates the output folder. Throws InputError when it exists and !force.
 void prepare_output_dir(const std::string& dir, bool force);
 
+class HydroCoupling;
+
 class RunWriter : public RunObserver {
  public:
-  RunWriter(std::string dir, const CaseConfig& c);
+  // coupling may be null (a DEM-only run).
+  RunWriter(std::string dir, const CaseConfig& c, const HydroCoupling* coupling = nullptr);
   void begin(const Simulation&, const std::vector<SeriesColumn>&) override;
   void sample(const Simulation&, const std::vector<double>& row) override;
   void snapshot(const Simulation&) override;
+  void extra_columns(std::vector<SeriesColumn>& cols) const override;
+  void extra_values(const Simulation& sim, std::vector<double>& row) const override;
   void finish(const Simulation& sim, const RunSummary& s, const SetupReport& setup);
 
  private:
+  void write_heads(const std::string& name) const;
+  void write_maps(const Simulation& sim, const std::string& tag) const;
   std::string dir_;
   const CaseConfig& case_;
   std::ofstream series_;
-  PvdCollection particles_pvd_, bonds_pvd_;
+  PvdCollection particles_pvd_, bonds_pvd_, network_pvd_;
   int snapshot_count_ = 0;
+  const HydroCoupling* coupling_;
+  bool heads_first_written_ = false;
+  std::size_t maps_written_ = 0;
 };
 
 // YAML text of the resolved case (every key, defaults filled in).

@@ -75,6 +75,7 @@ struct TestConfig {
 struct OutputConfig {
   std::int64_t interval = 0;   // steps between outputs; 0: about 100 outputs
   bool vtk = true;
+  std::vector<double> maps_at;  // times [time] at which to write the CSV maps (coupled runs)
 };
 
 struct CaseConfig {

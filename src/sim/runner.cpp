@@ -57,6 +57,7 @@ RunSummary run_case(const CaseConfig& c, Simulation& sim, RunObserver& obs) {
     out.columns.push_back({"axial_stress", dim::stress});
     out.columns.push_back({"platen_force", dim::force});
   }
+  obs.extra_columns(out.columns);
   obs.begin(sim, out.columns);
   auto t0 = std::chrono::steady_clock::now();
   std::vector<double> row;
@@ -66,6 +67,7 @@ RunSummary run_case(const CaseConfig& c, Simulation& sim, RunObserver& obs) {
       const auto& q = test->last();
       row.insert(row.end(), {q.axial_strain, q.lateral_strain, q.axial_stress, q.force});
     }
+    obs.extra_values(sim, row);
   };
   make_row();
   obs.sample(sim, row);

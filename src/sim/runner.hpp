@@ -26,6 +26,9 @@ class RunObserver {
   virtual void sample(const Simulation&, const std::vector<double>& /*row*/) {}
   virtual void snapshot(const Simulation&) {}
   virtual void progress(const Simulation&, double /*fraction*/) {}
+  // Columns that other physics (the coupling) adds to the series.
+  virtual void extra_columns(std::vector<SeriesColumn>&) const {}
+  virtual void extra_values(const Simulation&, std::vector<double>&) const {}
 };
 
 struct RunSummary {

@@ -72,7 +72,7 @@ std::size_t form_bonds(Simulation& sim, const BondConfig& bc, double contact_mod
   return formed;
 }
 
-SetupReport build_simulation(const CaseConfig& case_in, Simulation& sim) {
+SetupReport build_simulation(const CaseConfig& case_in, Simulation& sim, const AfterBonds& after_bonds) {
   SetupReport rep;
   CaseConfig c = case_in;
   add_platens(c);
@@ -88,6 +88,7 @@ SetupReport build_simulation(const CaseConfig& case_in, Simulation& sim) {
   if (p.size() == 0) throw InputError("particles", {}, "the packing holds no particle; check its size");
   sim.contact_params.stiffness_ratio = mat.stiffness_ratio;
   rep.bonds_formed = form_bonds(sim, mat.bond, mat.modulus, rng);
+  if (after_bonds) rep.bonds_cut = after_bonds(sim);
 
   // Walls around the packing.
   Vec3 lo{1e300, 1e300, 1e300}, hi = -lo;

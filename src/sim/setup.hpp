@@ -1,6 +1,7 @@
 #pragma once
 // Builds a Simulation from a CaseConfig: packing, perturbed properties,
 // bonds between particles closer than the gap tolerance, walls, time step.
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -15,6 +16,7 @@ struct SetupReport {
   double dt = 0;
   bool dt_above_estimate = false;
   std::size_t bonds_formed = 0;
+  std::size_t bonds_cut = 0;  // removed by after_bonds (fractures)
   std::vector<std::string> warnings;
 };
 
@@ -23,7 +25,12 @@ struct SetupReport {
 // (p.modulus / contact_modulus).
 std::size_t form_bonds(Simulation& sim, const BondConfig& bc, double contact_modulus, Rng& rng);
 
+// Called once bonds are formed and before the time step is chosen (the
+// coupled set-up cuts the bonds that natural fractures cross here).
+// Returns the number of bonds it removed.
+using AfterBonds = std::function<std::size_t(Simulation&)>;
+
 // The whole set-up. Throws InputError for what cannot be (naming the key).
-SetupReport build_simulation(const CaseConfig& c, Simulation& sim);
+SetupReport build_simulation(const CaseConfig& c, Simulation& sim, const AfterBonds& after_bonds = {});
 
 }  // namespace hfdem

@@ -1,0 +1,80 @@
+#pragma once
+// Two-way coupling of the DEM and the fracture-network flow, as the
+// paper's extended velocity Verlet (sub-steps 2-4, between the position
+// update and the interaction forces):
+//   2 apertures: local porosity phi of the cell around each intersection;
+//     e = e0 (phi/phi0)^1.5 (eq. 9), phi0 at the start of the stimulation,
+//     clamped to [e_min, e_max]; segments use the wedge aperture (eq. 12)
+//   3 heads: steady solve of the network (eqs. 19-21), warm-started, the
+//     factorisation pattern kept; every `interval` steps (default 1)
+//   4 fluid forces: f_i = -V_i grad p(x_i) (eq. 13 with the sign of
+//     seed/NOTES.md), grad p from the least-squares stencils of the nodes
+#include <memory>
+#include <vector>
+
+#include "coupling/porosity.hpp"
+#include "coupling/pressure_field.hpp"
+#include "flow/solver.hpp"
+#include "flow/steady_flow.hpp"
+#include "sim/simulation.hpp"
+
+namespace hfdem {
+
+struct CouplingConfig {
+  std::int64_t interval = 1;        // flow solve every this many steps
+  double porosity_cell = 0;         // side of the porosity cell [length]; 0: 4 mean diameters
+  double aperture_min_factor = 0.1; // e_min = factor x e0
+  double aperture_max_factor = 10;  // e_max = factor x e0
+  double stencil_radius = 0;        // [length]; 0: 1.5 x mean segment length
+  bool fluid_forces = true;
+};
+
+class HydroCoupling : public StepHook {
+ public:
+  HydroCoupling(FlowNetwork network, FlowBoundary boundary, std::vector<int> well_nodes, FluidProperties fluid,
+                CubicLaw law, std::unique_ptr<FlowSolver> solver, CouplingConfig cfg);
+
+  // phi0 from the current particle positions, a first solve and fluid forces.
+  void start(Simulation& sim);
+  void before_forces(Simulation& sim) override;
+
+  const FlowNetwork& network() const { return net_; }
+  const FlowBoundary& boundary() const { return bc_; }
+  const FlowSolution& solution() const { return sol_; }
+  const std::vector<double>& porosity() const { return phi_; }
+  const std::vector<double>& initial_porosity() const { return phi0_; }
+  const std::vector<int>& well_nodes() const { return wells_; }
+  // Rate the wells feed into the network (+ injection).
+  double injection_rate() const;
+  std::int64_t solves() const { return solves_; }
+  double worst_mass_balance() const { return worst_balance_; }
+  // Pressure gradient at particle i (for tests and outputs).
+  Vec3 pressure_gradient(std::size_t i) const { return stencils_.gradient(i, sol_.pressure); }
+  bool has_pressure(std::size_t i) const { return stencils_.has(i); }
+
+ private:
+  void update_apertures(const Simulation& sim);
+  void solve();
+  void rebuild_stencils(const Simulation& sim);
+  void apply_fluid_forces(Simulation& sim);
+
+  FlowNetwork net_;
+  FlowBoundary bc_;
+  std::vector<int> wells_;
+  FluidProperties fluid_;
+  CubicLaw law_;
+  std::unique_ptr<FlowSolver> solver_;
+  CouplingConfig cfg_;
+  FlowSolution sol_;
+  std::unique_ptr<PorosityProbe> probe_;
+  std::vector<double> phi_, phi0_;
+  std::vector<PorosityAperture> aperture_law_;
+  PressureStencils stencils_;
+  std::vector<std::uint8_t> valid_;
+  std::vector<Vec3> node_pos_;
+  std::int64_t stencil_builds_at_ = -1;
+  std::int64_t solves_ = 0;
+  double worst_balance_ = 0;
+};
+
+}  // namespace hfdem

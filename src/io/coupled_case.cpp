@@ -1,0 +1,125 @@
+#include "io/coupled_case.hpp"
+
+#include <cmath>
+#include <filesystem>
+#include <optional>
+
+#include "core/error.hpp"
+
+namespace hfdem {
+
+namespace {
+
+CouplingConfig parse_coupling(const CaseNode& n) {
+  CouplingConfig c;
+  c.interval = n.integer_or("interval", 1);
+  if (c.interval < 1) n.fail_key("interval", "the flow solve interval must be an integer >= 1 (1: every step)");
+  c.porosity_cell = n.number_or("porosity_cell", 0.0, dim::length);
+  n.require_nonnegative("porosity_cell", c.porosity_cell);
+  c.aperture_min_factor = n.number_or("aperture_min", 0.1);
+  n.require_range("aperture_min", c.aperture_min_factor, 1e-6, 1.0);
+  c.aperture_max_factor = n.number_or("aperture_max", 10.0);
+  if (c.aperture_max_factor < 1) n.fail_key("aperture_max", "must be >= 1 (a factor of e0)");
+  c.stencil_radius = n.number_or("stencil_radius", 0.0, dim::length);
+  n.require_nonnegative("stencil_radius", c.stencil_radius);
+  c.fluid_forces = n.boolean_or("fluid_forces", true);
+  return c;
+}
+
+// Inverse of "a setup error found later": the key's line from the document.
+[[noreturn]] void relocate(const InputError& e, const CaseDocument& doc) {
+  if (e.mark().line > 0) throw e;
+  SourceMark m = doc.locate(e.key_path());
+  std::string msg = e.what();
+  std::string prefix = "'" + e.key_path() + "': ";
+  auto pos = msg.find(prefix);
+  throw InputError(e.key_path(), m, pos == std::string::npos ? msg : msg.substr(pos + prefix.size()));
+}
+
+}  // namespace
+
+std::unique_ptr<BuiltCase> load_case(const std::string& path) {
+  auto out = std::make_unique<BuiltCase>();
+  CaseDocument doc = CaseDocument::from_file(path);
+  out->config = parse_case(doc);
+  CaseNode root = doc.root();
+  const bool coupled = root.has("fractures");
+  std::optional<CaseNode> fractures_node;
+  if (coupled) {
+    if (out->config.dim != Dim::two)
+      root.fail_key("fractures", "the coupled flow model runs in 2-D (dimension: 2)");
+    fractures_node = root.child("fractures");
+    out->flow.case_file = path;
+    out->flow.units = parse_units(doc);
+    out->flow.fluid = parse_fluid(root.child("fluid"));
+    if (auto f = root.optional_child("flow")) out->flow.flow = parse_flow(*f, out->flow.fluid);
+    else {
+      out->flow.flow = default_flow_settings();
+      out->flow.flow.mark = root.mark();
+    }
+    if (auto cn = root.optional_child("coupling")) out->coupling_config = parse_coupling(*cn);
+    if (auto o = root.optional_child("output"))
+      if (o->has("maps_at")) out->config.output.maps_at = o->numbers("maps_at", dim::time);
+  } else {
+    for (const char* k : {"fluid", "flow", "coupling"})
+      if (root.has(k)) root.fail_key(k, "needs a 'fractures' section (the flow network)");
+  }
+  // The fractures need the rock's extent: parse them once the packing is
+  // placed, cut the bonds they cross, then let the set-up choose the step.
+  const std::string base_dir = std::filesystem::path(path).parent_path().string();
+  AfterBonds cut;
+  if (coupled) {
+    cut = [&](Simulation& sim) -> std::size_t {
+      const auto& p = sim.particles;
+      DomainBox box{{1e300, 1e300, 0}, {-1e300, -1e300, 0}};
+      for (std::size_t i = 0; i < p.size(); ++i) {
+        box.lo.x = std::min(box.lo.x, p.x[i].x - p.radius[i]);
+        box.lo.y = std::min(box.lo.y, p.x[i].y - p.radius[i]);
+        box.hi.x = std::max(box.hi.x, p.x[i].x + p.radius[i]);
+        box.hi.y = std::max(box.hi.y, p.x[i].y + p.radius[i]);
+      }
+      out->flow.domain.box = box;
+      out->flow.domain.thickness = sim.walls.thickness;
+      out->flow.fractures = parse_fractures(*fractures_node, box, base_dir);
+      const FractureSet& fs = out->flow.fractures;
+      return sim.bonds.remove_if([&](std::size_t k) { return fs.crosses(p.x[sim.bonds.i[k]], p.x[sim.bonds.j[k]]); });
+    };
+  }
+  try {
+    out->setup = build_simulation(out->config, out->sim, cut);
+  } catch (const InputError& e) {
+    relocate(e, doc);
+  }
+  doc.reject_unknown_keys();
+  if (!coupled) return out;
+
+  const auto& box = out->flow.domain.box;
+  for (const auto& w : out->flow.flow.wells)
+    if (!box.contains_xy(w.position, 1e-9 * box.diagonal_xy()))
+      throw InputError(w.key_path + ".position", w.mark,
+                       "the injection point lies outside the rock and its fracture network (domain x " +
+                           std::to_string(box.lo.x) + " .. " + std::to_string(box.hi.x) + ", y " +
+                           std::to_string(box.lo.y) + " .. " + std::to_string(box.hi.y) + ")");
+  FlowProblem problem = setup_flow_problem(out->flow);
+  auto solver = make_flow_solver(out->flow.flow.solver, out->flow.flow.cg);
+  out->coupling = std::make_unique<HydroCoupling>(std::move(problem.network), std::move(problem.boundary),
+                                                  std::move(problem.well_nodes), out->flow.fluid,
+                                                  CubicLaw{out->flow.fluid.viscosity, out->flow.domain.thickness},
+                                                  std::move(solver), out->coupling_config);
+  // The solver reports clusters without a fixed pressure; the coupled run
+  // needs the injection connected to the boundary.
+  out->coupling->start(out->sim);
+  const auto& rep = out->coupling->solution().report;
+  for (int w : out->coupling->well_nodes())
+    if (!std::isfinite(out->coupling->solution().pressure[static_cast<std::size_t>(w)]))
+      throw InputError("fractures", doc.locate("fractures"),
+                       "the injection well's fracture cluster does not reach a fixed-pressure boundary");
+  if (rep.clusters_isolated > 0)
+    out->setup.warnings.push_back(std::to_string(rep.clusters_isolated) + " fracture cluster(s) (" +
+                                  std::to_string(rep.nodes_isolated) +
+                                  " nodes) do not reach a fixed pressure: their nodes carry no flow");
+  out->sim.hook = out->coupling.get();
+  return out;
+}
+
+}  // namespace hfdem
