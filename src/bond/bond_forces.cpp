@@ -1,22 +1,23 @@
 #include "bond/bond_forces.hpp"
 
+#include "core/parallel.hpp"
 #include "contact/pair_kinematics.hpp"
 
 namespace hfdem {
 
-void BondForces::resize(const Bonds& b, std::size_t n_particles) {
+void BondForces::resize(const Bonds& b, const Particles& p) {
   force_j.assign(b.size(), {});
   moment_i.assign(b.size(), {});
   moment_j.assign(b.size(), {});
   breaking.assign(b.size(), 0);
-  incidence.build(n_particles, b.i, b.j);
+  incidence.build(p.size(), b.i, b.j, p.id);
 }
 
 std::size_t compute_bond_forces(Bonds& b, const Particles& p, double dt, double time, std::int64_t step,
                                 BondForces& out) {
   const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(b.size());
   std::size_t nbreak = 0;
-#pragma omp parallel for schedule(static) reduction(+ : nbreak)
+#pragma omp parallel for schedule(static) reduction(+ : nbreak) if (n > kParallelMin)
   for (std::ptrdiff_t kk = 0; kk < n; ++kk) {
     const std::size_t k = static_cast<std::size_t>(kk);
     if (b.status[k] != BondStatus::intact) continue;

@@ -11,7 +11,7 @@ struct BondForces {
   std::vector<Vec3> force_j, moment_i, moment_j;
   std::vector<std::uint8_t> breaking;  // scratch: set by the parallel loop
   Incidence incidence;
-  void resize(const Bonds& b, std::size_t n_particles);
+  void resize(const Bonds& b, const Particles& p);
 };
 
 // Computes forces of intact bonds; bonds that fail in this step are marked

@@ -1,5 +1,6 @@
 #include "contact/contacts.hpp"
 
+#include "core/parallel.hpp"
 #include <algorithm>
 #include <unordered_map>
 
@@ -41,12 +42,12 @@ void Contacts::rebuild(const Particles& p, NeighborSearch& ns, const ContactPara
       if (it != history.end()) fs[k] = it->second;
     }
   }
-  incidence.build(p.size(), pairs.i, pairs.j);
+  incidence.build(p.size(), pairs.i, pairs.j, p.id);
 }
 
 void Contacts::compute(const Particles& p, double dt) {
   const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(size());
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n > kParallelMin)
   for (std::ptrdiff_t kk = 0; kk < n; ++kk) {
     const std::size_t k = static_cast<std::size_t>(kk);
     const std::uint32_t i = pairs.i[k], j = pairs.j[k];

@@ -1,5 +1,6 @@
 #include "coupling/coupling.hpp"
 
+#include "core/parallel.hpp"
 #include <algorithm>
 #include <cmath>
 
@@ -65,7 +66,7 @@ void HydroCoupling::apply_fluid_forces(Simulation& sim) {
   auto& p = sim.particles;
   if (!cfg_.fluid_forces) return;
   const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(p.size());
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n > kParallelMin)
   for (std::ptrdiff_t ii = 0; ii < n; ++ii) {
     const auto i = static_cast<std::size_t>(ii);
     p.f_ext[i] = stencils_.has(i) ? stencils_.gradient(i, sol_.pressure) * (-p.volume(i)) : Vec3{};

@@ -21,6 +21,7 @@ constexpr std::array<double, 8> gw = {0.1012285362903763, 0.2223810344533745, 0.
 double disc_rectangle_overlap(const Vec3& c, double r, double x0, double x1, double y0, double y1) {
   const double a = std::max(x0, c.x - r), b = std::min(x1, c.x + r);
   if (a >= b || c.y - r >= y1 || c.y + r <= y0) return 0.0;
+  if (c.x - r >= x0 && c.x + r <= x1 && c.y - r >= y0 && c.y + r <= y1) return std::numbers::pi * r * r;
   // Chord at x: [c.y - s, c.y + s], s = sqrt(r^2 - (x - c.x)^2), clipped to [y0, y1].
   // Kinks where s = |y0 - c.y| or s = |y1 - c.y|; the square-root end points
   // are handled by integrating in the angle variable x = c.x + r cos(t).

@@ -7,25 +7,26 @@
 
 namespace hfdem {
 
-TimeStepEstimate estimate_critical_timestep(const Particles& p, const Bonds& b, const Contacts& c,
-                                            const Walls& w, const ContactParams& cp) {
+TimeStepEstimate estimate_critical_timestep(const Particles& p, const Bonds& b, const Incidence& bond_incidence,
+                                            const Contacts& c, const Walls& w, const ContactParams& cp) {
   const std::size_t n = p.size();
   std::vector<double> kt(n, 0), kr(n, 0);
-  for (std::size_t k = 0; k < b.size(); ++k) {
-    if (b.status[k] != BondStatus::intact) continue;
-    const auto& s = b.section[k];
-    double t = (b.kn[k] + b.ks[k]) * s.A;
-    for (auto q : {b.i[k], b.j[k]}) {
-      kt[q] += t;
-      kr[q] += b.kn[k] * s.I + b.ks[k] * s.J + b.ks[k] * s.A * p.radius[q] * p.radius[q];
+  // Sums per particle in the order of its incidence lists (sorted by the
+  // partner's id), so the estimate does not depend on memory order.
+  for (std::size_t q = 0; q < n; ++q) {
+    const double r2 = p.radius[q] * p.radius[q];
+    for (std::uint32_t s = bond_incidence.start[q]; s < bond_incidence.start[q + 1]; ++s) {
+      std::uint32_t k = bond_incidence.entry[s] >> 1;
+      if (b.status[k] != BondStatus::intact) continue;
+      const auto& sec = b.section[k];
+      kt[q] += (b.kn[k] + b.ks[k]) * sec.A;
+      kr[q] += b.kn[k] * sec.I + b.ks[k] * sec.J + b.ks[k] * sec.A * r2;
     }
-  }
-  // Every listed neighbour pair may come into contact.
-  for (std::size_t k = 0; k < c.size(); ++k) {
-    const auto& law = c.law[k];
-    for (auto q : {c.pairs.i[k], c.pairs.j[k]}) {
+    // Every listed neighbour pair may come into contact.
+    for (std::uint32_t s = c.incidence.start[q]; s < c.incidence.start[q + 1]; ++s) {
+      const auto& law = c.law[c.incidence.entry[s] >> 1];
       kt[q] += law.kn + law.ks;
-      kr[q] += law.ks * p.radius[q] * p.radius[q];
+      kr[q] += law.ks * r2;
     }
   }
   TimeStepEstimate e;

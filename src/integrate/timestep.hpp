@@ -18,7 +18,7 @@ struct TimeStepEstimate {
   std::ptrdiff_t limiting_particle = -1;
 };
 
-TimeStepEstimate estimate_critical_timestep(const Particles& p, const Bonds& b, const Contacts& c,
-                                            const Walls& w, const ContactParams& cp);
+TimeStepEstimate estimate_critical_timestep(const Particles& p, const Bonds& b, const Incidence& bond_incidence,
+                                            const Contacts& c, const Walls& w, const ContactParams& cp);
 
 }  // namespace hfdem

@@ -23,6 +23,10 @@ void verlet_first_half(Particles& p, double dt);
 // in this step or holds a non-finite value, or -1.
 std::ptrdiff_t verlet_second_half(Particles& p, const IntegratorParams& ip);
 
+// a = (F + F_d)/m and alpha = (M + M_d)/I from the current forces, without
+// touching the velocities (the initial state of a run).
+void update_accelerations(Particles& p, const IntegratorParams& ip);
+
 // Local damping of one component (eq. 1).
 inline double damped(double f, double v, double alpha) {
   return f - alpha * std::abs(f) * (v > 0 ? 1.0 : (v < 0 ? -1.0 : 0.0));

@@ -86,7 +86,8 @@ void NeighborSearch::build(const Particles& p, PairIndex& out) {
   }
 }
 
-void Incidence::build(std::size_t n, const std::vector<std::uint32_t>& i, const std::vector<std::uint32_t>& j) {
+void Incidence::build(std::size_t n, const std::vector<std::uint32_t>& i, const std::vector<std::uint32_t>& j,
+                      const std::vector<std::int64_t>& id) {
   start.assign(n + 1, 0);
   for (std::size_t k = 0; k < i.size(); ++k) {
     ++start[i[k] + 1];
@@ -95,12 +96,15 @@ void Incidence::build(std::size_t n, const std::vector<std::uint32_t>& i, const 
   for (std::size_t c = 0; c < n; ++c) start[c + 1] += start[c];
   entry.resize(start[n]);
   std::vector<std::uint32_t> fill(start.begin(), start.end() - 1);
-  // Interactions are visited in index order, so each particle's entries are
-  // in a fixed order and the gathered sum is the same on any thread count.
   for (std::size_t k = 0; k < i.size(); ++k) {
     entry[fill[i[k]]++] = static_cast<std::uint32_t>(k << 1);
     entry[fill[j[k]]++] = static_cast<std::uint32_t>((k << 1) | 1u);
   }
+  for (std::size_t q = 0; q < n; ++q)
+    std::sort(entry.begin() + start[q], entry.begin() + start[q + 1], [&](std::uint32_t a, std::uint32_t b) {
+      std::int64_t ia = id[partner(a, i, j)], ib = id[partner(b, i, j)];
+      return ia != ib ? ia < ib : a < b;
+    });
 }
 
 }  // namespace hfdem

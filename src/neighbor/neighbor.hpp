@@ -35,10 +35,17 @@ class NeighborSearch {
 
 // Per-particle list of the interactions it takes part in, for a gather of
 // forces that needs no atomics: entry = (interaction << 1) | (1 if particle is j).
+// Each particle's entries are sorted by the partner's stable id, so the
+// gathered sums do not depend on the order of particles or pairs in memory.
 struct Incidence {
   std::vector<std::uint32_t> start;  // size n+1
   std::vector<std::uint32_t> entry;
-  void build(std::size_t n, const std::vector<std::uint32_t>& i, const std::vector<std::uint32_t>& j);
+  void build(std::size_t n, const std::vector<std::uint32_t>& i, const std::vector<std::uint32_t>& j,
+             const std::vector<std::int64_t>& id);
+  // The other particle of entry e of particle q.
+  static std::uint32_t partner(std::uint32_t e, const std::vector<std::uint32_t>& i, const std::vector<std::uint32_t>& j) {
+    return (e & 1u) ? i[e >> 1] : j[e >> 1];
+  }
 };
 
 }  // namespace hfdem

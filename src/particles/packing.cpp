@@ -64,19 +64,13 @@ std::vector<Sphere> random_dense(Dim d, const Vec3& lo, const Vec3& hi, double r
     Vec3 x{rng.uniform(lo.x, hi.x), rng.uniform(lo.y, hi.y), two ? 0.0 : rng.uniform(lo.z, hi.z)};
     p.add(static_cast<std::int64_t>(k), x, rfinal[k] * 0.3, 1.0, 1.0, 0.0);
   }
-  // Grow radii in stages; after each, relax overlaps with a damped
-  // repulsive-spring iteration (positions move along the net push, kept
-  // inside the box). Cheap, deterministic, and good enough to reach the
-  // target fraction with small residual overlaps; the DEM run that follows
-  // removes the rest.
+  // Grow radii in stages; after each, relax overlaps by moving particles
+  // along half their net push (kept inside the box). Deterministic.
   NeighborSearch ns(rmax);
   PairIndex pairs;
-  const int stages = 40;
   std::vector<Vec3> push(n);
-  for (int st = 1; st <= stages; ++st) {
-    double scale = scale_full * (0.3 + 0.7 * st / stages);
-    for (std::size_t k = 0; k < n; ++k) p.radius[k] = rfinal[k] * scale;
-    for (int it = 0; it < 30; ++it) {
+  auto relax = [&](int iterations, double tol) {
+    for (int it = 0; it < iterations; ++it) {
       if (ns.needs_rebuild(p)) ns.build(p, pairs);
       std::fill(push.begin(), push.end(), Vec3{});
       double worst = 0;
@@ -96,9 +90,29 @@ std::vector<Sphere> random_dense(Dim d, const Vec3& lo, const Vec3& hi, double r
         for (int c = 0; c < (two ? 2 : 3); ++c)
           p.x[k][c] = std::clamp(p.x[k][c], lo[c] + p.radius[k], hi[c] - p.radius[k]);
       }
-      if (worst < 1e-3) break;
+      if (worst < tol) break;
     }
+  };
+  const int stages = 40;
+  for (int st = 1; st <= stages; ++st) {
+    double scale = scale_full * (0.3 + 0.7 * st / stages);
+    for (std::size_t k = 0; k < n; ++k) p.radius[k] = rfinal[k] * scale;
+    relax(60, 1e-3);
   }
+  relax(2000, 1e-5);
+  // What overlap is left (a jammed packing cannot reach the target exactly)
+  // is removed by shrinking each particle by half its largest overlap, so the
+  // packing starts free of locked-in contact forces.
+  ns.build(p, pairs);
+  std::vector<double> shrink(n, 0.0);
+  for (std::size_t q = 0; q < pairs.size(); ++q) {
+    auto i = pairs.i[q], j = pairs.j[q];
+    double ov = p.radius[i] + p.radius[j] - norm(p.x[j] - p.x[i]);
+    if (ov <= 0) continue;
+    shrink[i] = std::max(shrink[i], 0.5 * ov * (1 + 1e-9));
+    shrink[j] = std::max(shrink[j], 0.5 * ov * (1 + 1e-9));
+  }
+  for (std::size_t k = 0; k < n; ++k) p.radius[k] -= shrink[k];
   std::vector<Sphere> out(n);
   for (std::size_t k = 0; k < n; ++k) out[k] = {p.x[k], p.radius[k]};
   return out;

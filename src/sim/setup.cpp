@@ -134,7 +134,7 @@ SetupReport build_simulation(const CaseConfig& case_in, Simulation& sim, const A
   }
   sim.integrator.dt = rep.dt;
   for (auto& w : sim.walls.wall)
-    if (w.mode == WallMode::servo && w.max_speed <= 0) w.max_speed = 0.02 * rmean / rep.dt;
+    if (w.mode == WallMode::servo && w.max_speed <= 0) w.max_speed = 1e-3 * std::sqrt(mat.modulus / mat.density);
   return rep;
 }
 

@@ -1,5 +1,6 @@
 #include "sim/simulation.hpp"
 
+#include "core/parallel.hpp"
 #include <cmath>
 
 #include "core/error.hpp"
@@ -7,24 +8,14 @@
 namespace hfdem {
 
 namespace {
-struct PhaseClock {
-  PhaseTimers& t;
-  bool on;
-  std::chrono::steady_clock::time_point last = std::chrono::steady_clock::now();
-  void tick(int ph) {
-    if (!on) return;
-    auto now = std::chrono::steady_clock::now();
-    t.seconds[ph] += std::chrono::duration<double>(now - last).count();
-    last = now;
-  }
-};
+
 
 // Adds the interaction results to the particles' force and moment (gather:
 // each particle sums its own entries in a fixed order; no atomics).
 void add_interactions(Particles& p, const Incidence& inc, const std::vector<Vec3>& fj, const std::vector<Vec3>& mi,
                       const std::vector<Vec3>& mj) {
   const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(p.size());
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n > kParallelMin)
   for (std::ptrdiff_t ii = 0; ii < n; ++ii) {
     const std::size_t i = static_cast<std::size_t>(ii);
     Vec3 F = p.f[i], M = p.m[i];
@@ -47,12 +38,33 @@ void add_interactions(Particles& p, const Incidence& inc, const std::vector<Vec3
 
 void Simulation::initialise() {
   contacts.rebuild(particles, neighbors, contact_params);
-  bond_forces.resize(bonds, particles.size());
+  bond_forces.resize(bonds, particles);
   walls.update_areas(particles);
+  compute_accelerations();
+}
+
+void Simulation::interaction_forces(double dt, PhaseClock& clk) {
+  contacts.compute(particles, dt);
+  clk.tick(ph_contacts);
+  compute_bond_forces(bonds, particles, dt, time, step_count, bond_forces);
+  clk.tick(ph_bonds);
+  gather();
+  if (!walls.empty()) {
+    walls.update_areas(particles);
+    walls.apply(particles);
+  }
+  clk.tick(ph_walls);
+}
+
+void Simulation::compute_accelerations() {
+  // dt = 0: no shear increment, the incremental laws keep their state.
+  PhaseClock clk{timers, false};
+  interaction_forces(0.0, clk);
+  update_accelerations(particles, integrator);
 }
 
 TimeStepEstimate Simulation::critical_timestep() const {
-  return estimate_critical_timestep(particles, bonds, contacts, walls, contact_params);
+  return estimate_critical_timestep(particles, bonds, bond_forces.incidence, contacts, walls, contact_params);
 }
 
 void Simulation::gather() {
@@ -77,16 +89,7 @@ void Simulation::step() {
 
   if (neighbors.needs_rebuild(particles)) contacts.rebuild(particles, neighbors, contact_params);
   clk.tick(ph_neighbors);
-  contacts.compute(particles, dt);
-  clk.tick(ph_contacts);
-  compute_bond_forces(bonds, particles, dt, time, step_count, bond_forces);
-  clk.tick(ph_bonds);
-  gather();
-  if (!walls.empty()) {
-    walls.update_areas(particles);
-    walls.apply(particles);
-  }
-  clk.tick(ph_walls);
+  interaction_forces(dt, clk);
 
   std::ptrdiff_t bad = verlet_second_half(particles, integrator);
   walls.servo(dt);

@@ -34,6 +34,19 @@ struct PhaseTimers {
   }
 };
 
+// Adds the time since the last tick to a phase (when on).
+struct PhaseClock {
+  PhaseTimers& t;
+  bool on;
+  std::chrono::steady_clock::time_point last = std::chrono::steady_clock::now();
+  void tick(int ph) {
+    if (!on) return;
+    auto now = std::chrono::steady_clock::now();
+    t.seconds[ph] += std::chrono::duration<double>(now - last).count();
+    last = now;
+  }
+};
+
 class Simulation;
 // The coupling (or any other per-step physics) plugs in here.
 class StepHook {
@@ -59,17 +72,22 @@ class Simulation {
   double time = 0;
   std::int64_t step_count = 0;
 
-  // Prepares lists after particles, bonds and walls are set up.
+  // Prepares lists after particles, bonds and walls are set up, and
+  // evaluates the forces and accelerations of the initial state.
   void initialise();
+  // Forces and accelerations of the current state (no time advance): the
+  // a(t) that the first half-kick of velocity Verlet needs.
+  void compute_accelerations();
   // Critical time step for the current state.
   TimeStepEstimate critical_timestep() const;
   void step();
   void run(std::int64_t steps);
   // Removes all interactions' stale results (after a change of bonds).
-  void refresh_bond_lists() { bond_forces.resize(bonds, particles.size()); }
+  void refresh_bond_lists() { bond_forces.resize(bonds, particles); }
 
  private:
   void gather();
+  void interaction_forces(double dt, PhaseClock& clk);
 };
 
 }  // namespace hfdem

@@ -1,0 +1,125 @@
+// The coupled DEM-flow model on small cases, against numbers that must hold.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
+#include "io/coupled_case.hpp"
+
+using namespace hfdem;
+
+namespace {
+std::string write_case(const std::string& name, const std::string& text) {
+  auto dir = std::filesystem::path(HFDEM_BINARY_DIR) / "test_coupled_cases";
+  std::filesystem::create_directories(dir);
+  auto p = dir / (name + ".yaml");
+  std::ofstream(p) << text;
+  return p.string();
+}
+
+// A bonded 2-D block with a regular network of spacing 5; `flow` is appended.
+std::string block_case(int nx, int ny, const std::string& extra) {
+  return "name: block\nseed: 4\ndimension: 2\nparticles: {packing: hex, nx: " + std::to_string(nx) +
+         ", ny: " + std::to_string(ny) +
+         ", radius: 0.5, radius_range: [0.94, 1.06]}\n"
+         "material:\n  modulus_range: [0.94, 1.06]\n  stiffness_ratio: 2.5\n  bond: {stiffness_ratio: 2.5, criterion: "
+         "strain, tensile_strain: 0.001, shear_strain: 0.001, limit_range: [0.94, 1.06]}\n"
+         "fluid: {viscosity: 1, density: 1, gravity: 1}\n"
+         "fractures:\n  aperture: 0.5\n  sets:\n    - {type: regular, angle: 0, spacing: 5, offset: 5}\n"
+         "    - {type: regular, angle: 90, spacing: 5, offset: 5}\n" +
+         extra;
+}
+}  // namespace
+
+TEST(Coupled, UniformGradientGivesMinusVolumeTimesGradient) {
+  // VERIFICATION 17: p = 1 on x_min, 0 on x_max, no flow across y sides: all
+  // apertures equal, so the network pressure is exactly linear, p = (x_max - x)/L,
+  // and the least-squares stencils are exact for it: every particle feels
+  // f = -V grad p = V/L x_hat to round-off, and the sum is V_total / L.
+  std::string path = write_case("uniform", block_case(24, 28, R"(flow:
+  boundary: {xmin: 1, xmax: 0}
+time: {steps: 1}
+)"));
+  auto b = load_case(path);
+  ASSERT_TRUE(b->coupling);
+  const auto& box = b->flow.domain.box;
+  // The fixed sides are the network's boundary nodes at x_min and x_max.
+  double xl = 1e300, xr = -1e300;
+  for (const auto& n : b->coupling->network().nodes) {
+    xl = std::min(xl, n.position.x);
+    xr = std::max(xr, n.position.x);
+  }
+  ASSERT_NEAR(xl, box.lo.x, 1e-9);
+  const double L = xr - xl;
+  const auto& p = b->sim.particles;
+  double vsum = 0;
+  Vec3 fsum{};
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    ASSERT_TRUE(b->coupling->has_pressure(i));
+    EXPECT_NEAR(p.f_ext[i].x, p.volume(i) / L, 1e-12) << i;
+    EXPECT_NEAR(p.f_ext[i].y, 0.0, 1e-12) << i;
+    vsum += p.volume(i);
+    fsum += p.f_ext[i];
+  }
+  EXPECT_NEAR(fsum.x, vsum / L, 1e-10 * vsum / L);
+}
+
+TEST(Coupled, ReducedStimulationBreaksNearTheWellAndOpensTheNetwork) {
+  // A 25 x 25 rock, injection 0.02 at the centre, boundary stress 0.0005:
+  // what must hold (issue 4): mass balance every step, fractures start near
+  // the injection point, apertures and permeability rise above 1.
+  std::string path = write_case("reduced", block_case(24, 28, R"(damping: 0.7
+walls:
+  x_min: {mode: servo, stress: 0.0005}
+  x_max: {mode: servo, stress: 0.0005}
+  y_min: {mode: servo, stress: 0.0005}
+  y_max: {mode: servo, stress: 0.0005}
+flow:
+  wells: [{position: [12.5, 12.5], pressure: 0.02}]
+time: {end_time: 150}
+)"));
+  auto b = load_case(path);
+  ASSERT_TRUE(b->coupling);
+  auto& sim = b->sim;
+  const Vec3 well = b->coupling->network().nodes[static_cast<std::size_t>(b->coupling->well_nodes()[0])].position;
+  // The fluid force pushes away from the well (pressure falls outward).
+  int outward = 0, with_force = 0;
+  for (std::size_t i = 0; i < sim.particles.size(); ++i) {
+    if (norm(sim.particles.f_ext[i]) == 0) continue;
+    ++with_force;
+    outward += dot(sim.particles.f_ext[i], sim.particles.x[i] - well) > 0;
+  }
+  EXPECT_GT(outward, 0.9 * with_force);
+  const auto steps = static_cast<std::int64_t>(150 / sim.integrator.dt);
+  for (std::int64_t s = 0; s < steps; ++s) sim.step();
+  // Mass balance at every solve: the direct solve is exact to round-off.
+  EXPECT_LT(b->coupling->worst_mass_balance(), 1e-10);
+  EXPECT_EQ(b->coupling->solves(), steps + 1);
+  ASSERT_GE(sim.bonds.breaks.size(), 10u);
+  // Fracturing starts at the injection point: the first break, and most of
+  // the first ten, lie within 3.5 d of the well (the rock is 25 d wide; a
+  // break at random would lie ~9 d from it). A few early breaks sit at the
+  // corners, where the fluid force of whole rows meets the servo walls.
+  EXPECT_LT(norm(sim.bonds.breaks[0].position - well), 3.5);
+  int near = 0;
+  for (std::size_t k = 0; k < 10; ++k) near += norm(sim.bonds.breaks[k].position - well) < 3.5;
+  EXPECT_GE(near, 6);
+  const auto& r = b->coupling->solution().ratios;
+  EXPECT_GT(r.mean_aperture, 1.0);
+  EXPECT_GT(r.permeability, 1.0);
+  EXPECT_GT(b->coupling->injection_rate(), 0.0);
+}
+
+TEST(Coupled, BadCouplingInputIsRejected) {
+  // A coupling interval below 1, an injection point outside the rock.
+  EXPECT_THROW(load_case(write_case("bad_interval", block_case(10, 12, "coupling: {interval: 0}\ntime: {steps: 1}\n"))),
+               InputError);
+  try {
+    load_case(write_case("bad_well", block_case(10, 12, "flow: {wells: [{position: [500, 5], pressure: 1}]}\ntime: {steps: 1}\n")));
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("outside"), std::string::npos) << e.what();
+    EXPECT_GT(e.mark().line, 0);
+  }
+}
