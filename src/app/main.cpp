@@ -11,6 +11,7 @@
 
 #include "app/progress.hpp"
 #include "bench/bench_dem.hpp"
+#include "flow/bench_flow.hpp"
 #include "core/error.hpp"
 #include "io/coupled_case.hpp"
 #include "io/flow_case.hpp"
@@ -126,6 +127,13 @@ int main(int argc, char** argv) {
   bench->add_option("--steps", steps)->check(CLI::PositiveNumber);
   bench->add_option("--threads", threads)->check(CLI::NonNegativeNumber);
 
+  int flow_nodes = 0, repeats = 3;
+  bool stochastic = false;
+  auto* bench_flow = app.add_subcommand("bench-flow", "benchmark of the flow network: assembly and solve time against size");
+  bench_flow->add_option("--nodes", flow_nodes, "largest node count; also runs /10 and /100 (default 1e6)")->check(CLI::NonNegativeNumber);
+  bench_flow->add_flag("--stochastic", stochastic, "a stochastic network instead of a regular grid");
+  bench_flow->add_option("--repeats", repeats, "warm solves per size")->check(CLI::PositiveNumber);
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -145,6 +153,10 @@ int main(int argc, char** argv) {
     }
     if (*plot) return cmd_plot(plot_dir);
     if (*bench) return bench_dem_main(nx, ny, nz, threads > 0 ? threads : 1, steps);
+    if (*bench_flow) {
+      // Sizes nodes/100, nodes/10 and nodes (default 1e4 .. 1e6).
+      return bench_flow_main(flow_nodes > 0 ? flow_nodes : 1000000, stochastic, repeats);
+    }
   } catch (const InputError& e) {
     std::cerr << "error: " << e.what() << "\n";
     return 2;

@@ -12,7 +12,7 @@ void evaluate_balance(const FlowNetwork& net, const FlowBoundary& bc, std::span<
   out.segment_flow.assign(m, 0.0);
   out.boundary_flow.assign(n, 0.0);
   out.node_residual.assign(n, 0.0);
-  std::vector<double> outflow(n, 0.0), magnitude(n, 0.0);  // sum_s Q_(i->j), sum_s |Q_s|
+  std::vector<double> outflow(n, 0.0), magnitude(n, 0.0);  // sum_s Q_(i->j), sum_s C_s (|p_i| + |p_j|)
   for (std::size_t s = 0; s < m; ++s) {
     const FlowSegment& seg = net.segments[s];
     const double q = conductance[s] * (pressure[seg.a] - pressure[seg.b]);
@@ -20,8 +20,9 @@ void evaluate_balance(const FlowNetwork& net, const FlowBoundary& bc, std::span<
     if (!std::isfinite(q)) continue;
     outflow[seg.a] += q;
     outflow[seg.b] -= q;
-    magnitude[seg.a] += std::abs(q);
-    magnitude[seg.b] += std::abs(q);
+    const double m_ab = conductance[s] * (std::abs(pressure[seg.a]) + std::abs(pressure[seg.b]));
+    magnitude[seg.a] += m_ab;
+    magnitude[seg.b] += m_ab;
   }
   out.total_inflow = out.total_outflow = out.max_residual_relative = 0.0;
   for (std::size_t i = 0; i < n; ++i) {

@@ -19,7 +19,11 @@ struct FlowBalance {
   // cancels between its ends): ~0 when the solve is accurate.
   double imbalance = 0.0;
   double mass_balance_relative = 0.0;  // |imbalance| / max(inflow, outflow)
-  double max_residual_relative = 0.0;  // max_i |r_i| / (|q_i^s| + sum_s |Q_s|) over free nodes
+  // max over free nodes of the componentwise (Oettli-Prager) backward error
+  // |r_i| / (|q_i^s| + sum_s C_s (|p_i| + |p_j|)): the residual relative to the
+  // size of the terms of row i, ~1e-16 for a backward-stable solve. (Relative
+  // to the net flow it would be meaningless at a dead end, where flow is 0.)
+  double max_residual_relative = 0.0;
 };
 
 // Sources at fixed-pressure nodes are left out (the fixed pressure absorbs them).

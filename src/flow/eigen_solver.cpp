@@ -22,6 +22,16 @@ int value_index(const Eigen::SparseMatrix<double>& a, int row, int col) {
   const int* it = std::lower_bound(begin, end, row);
   return it != end && *it == row ? static_cast<int>(it - inner) : -1;
 }
+// r = b - A x, sequentially over the compressed columns (deterministic).
+void residual(const Eigen::SparseMatrix<double>& a, const Eigen::VectorXd& b, const Eigen::VectorXd& x,
+              Eigen::VectorXd& r) {
+  r = b;
+  const int* outer = a.outerIndexPtr();
+  const int* inner = a.innerIndexPtr();
+  const double* v = a.valuePtr();
+  for (int j = 0; j < a.outerSize(); ++j)
+    for (int k = outer[j]; k < outer[j + 1]; ++k) r[inner[k]] -= v[k] * x[j];
+}
 }  // namespace
 
 void EigenFlowSolverBase::check_inputs(const FlowNetwork& net, const FlowBoundary& bc,
@@ -186,8 +196,7 @@ SolveReport EigenFlowSolverBase::solve(const FlowNetwork& net, const FlowBoundar
     for (std::size_t i = 0; i < n; ++i)
       if (unknown_[i] >= 0) x_[unknown_[i]] = guess && std::isfinite(pressure[i]) ? pressure[i] : 0.0;
     if (rep.converged) rep.converged = solve_system(b_, x_, rep.iterations);
-    r_.noalias() = a_ * x_;
-    r_ = b_ - r_;
+    residual(a_, b_, x_, r_);
     const double bn = b_.norm();
     rep.residual = bn > 0 ? r_.norm() / bn : r_.norm();
     if (!std::isfinite(rep.residual)) rep.converged = false;

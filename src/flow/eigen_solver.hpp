@@ -79,7 +79,11 @@ class CgFlowSolver final : public EigenFlowSolverBase {
 
  private:
   CgOptions options_;
-  Eigen::ConjugateGradient<Eigen::SparseMatrix<double>, Eigen::Lower | Eigen::Upper,
+  // Lower: the product runs through the self-adjoint view, sequentially.
+  // (Lower|Upper would use Eigen's OpenMP product, whose per-iteration
+  // barriers cost milliseconds on a loaded 2-core machine; a distributed
+  // backend is the way to parallelise this solve.)
+  Eigen::ConjugateGradient<Eigen::SparseMatrix<double>, Eigen::Lower,
                            Eigen::IncompleteCholesky<double, Eigen::Lower, Eigen::AMDOrdering<int>>>
       cg_;
   Eigen::VectorXd guess_;

@@ -28,6 +28,17 @@ std::optional<Fracture2D> line_across(const Vec3& point, const Vec3& dir, const 
   return straight_fracture(p, q, aperture, set);
 }
 
+// (cos, sin) of an angle in degrees, exact at multiples of 90 degrees so that
+// axis-parallel sets lie exactly on their coordinates.
+std::pair<double, double> cos_sin_deg(double deg) {
+  const double r = std::fmod(std::fmod(deg, 360.0) + 360.0, 360.0);
+  if (r == 0.0) return {1.0, 0.0};
+  if (r == 90.0) return {0.0, 1.0};
+  if (r == 180.0) return {-1.0, 0.0};
+  if (r == 270.0) return {0.0, -1.0};
+  return {std::cos(deg * kDeg), std::sin(deg * kDeg)};
+}
+
 std::string trim(const std::string& s) {
   const auto b = s.find_first_not_of(" \t\r");
   if (b == std::string::npos) return "";
@@ -47,9 +58,10 @@ std::vector<std::string> split_csv(const std::string& line) {
 
 std::vector<Fracture2D> regular_set(const RegularSetSpec& spec, const DomainBox& domain) {
   const DomainBox box = spec.region.value_or(domain);
-  const double th = spec.angle_deg * kDeg;
-  const Vec3 dir{std::cos(th), std::sin(th), 0};
-  Vec3 n{-std::sin(th), std::cos(th), 0};
+  if (!(spec.spacing > 0) || !std::isfinite(spec.spacing)) return {};
+  const auto [cs, sn] = cos_sin_deg(spec.angle_deg);
+  const Vec3 dir{cs, sn, 0};
+  Vec3 n{-sn, cs, 0};
   if (n.x * box.width() + n.y * box.height() < -1e-12 * box.diagonal_xy()) n = -n;  // point into the box
   const Vec3 corners[4] = {box.lo, {box.hi.x, box.lo.y, 0}, {box.lo.x, box.hi.y, 0}, box.hi};
   double cmin = HUGE_VAL, cmax = -HUGE_VAL;
@@ -59,10 +71,14 @@ std::vector<Fracture2D> regular_set(const RegularSetSpec& spec, const DomainBox&
     cmax = std::max(cmax, v);
   }
   const double offset = spec.offset < 0 ? 0.5 * spec.spacing : spec.offset;
+  // Lines on the region's edge (offset 0, or a multiple of the spacing that
+  // ends exactly on the far side) are left out: a set fills the interior.
+  const double eps = 1e-9 * box.diagonal_xy();
   std::vector<Fracture2D> out;
   for (long long k = 0;; ++k) {
     const double c = cmin + offset + static_cast<double>(k) * spec.spacing;
-    if (c > cmax) break;
+    if (c >= cmax - eps) break;
+    if (c <= cmin + eps) continue;
     if (auto f = line_across(Vec3{n.x * c, n.y * c, 0}, dir, box, spec.aperture, spec.set)) out.push_back(*f);
   }
   return out;
@@ -155,9 +171,9 @@ std::vector<Fracture2D> stochastic_set(const StochasticSetSpec& spec, const Doma
   out.reserve(static_cast<std::size_t>(n));
   for (long long k = 0; k < n; ++k) {
     const Vec3 c{rng.uniform(box.lo.x, box.hi.x), rng.uniform(box.lo.y, box.hi.y), 0};
-    const double th = sample_orientation_deg(rng, spec.orientation) * kDeg;
+    const auto [cs, sn] = cos_sin_deg(sample_orientation_deg(rng, spec.orientation));
     const double half = 0.5 * sample_length(rng, spec.length);
-    const Vec3 d{half * std::cos(th), half * std::sin(th), 0};
+    const Vec3 d{half * cs, half * sn, 0};
     out.push_back(straight_fracture(c - d, c + d, spec.aperture, spec.set));
   }
   return out;

@@ -18,7 +18,8 @@ namespace hfdem {
 // n.x = c_min + offset + k * spacing, where n is the set's unit normal (the
 // direction angle + 90 deg, turned to point into the box) and c_min the least
 // n.x over the box corners. For angle 0 the fractures are y = ymin + offset +
-// k spacing; for 90 they are x = xmin + offset + k spacing.
+// k spacing; for 90 they are x = xmin + offset + k spacing. Lines that would
+// lie on the edge of the box are left out.
 struct RegularSetSpec {
   double angle_deg = 0.0;
   double spacing = 1.0;

@@ -157,7 +157,8 @@ CaseConfig parse_case(CaseDocument& doc) {
   long long d = root.integer_or("dimension", 2);
   if (d != 2 && d != 3) root.fail_key("dimension", "must be 2 or 3");
   c.dim = d == 2 ? Dim::two : Dim::three;
-  UnitSystem u = parse_units(doc);
+  UnitSystem u = parse_units(root);
+  doc.set_units(u);
   c.units = u.name();
   parse_particles(root.child("particles"), c);
   {

@@ -290,30 +290,32 @@ void CaseNode::require_range(const std::string& key, double v, double lo, double
     fail_key(key, "must lie in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " + std::to_string(v));
 }
 
-UnitSystem parse_units(CaseDocument& doc) {
-  CaseNode root = doc.root();
-  UnitSystem u = UnitSystem::normalised_without_reference();
-  auto un = root.optional_child("units");
-  if (un && un->is_scalar()) {
-    std::string s = root.choice("units", {"SI", "normalised"});
-    if (s == "SI") u = UnitSystem::si();
-  } else if (un) {
-    std::string s = un->choice_or("system", {"SI", "normalised"}, "normalised");
-    if (s == "SI") {
-      u = UnitSystem::si();
-    } else if (auto ref = un->optional_child("reference")) {
-      doc.set_units(UnitSystem::si());  // reference scales are read in SI
-      double L = ref->number("length", dim::length);
-      double E = ref->number("stress", dim::stress);
-      double rho = ref->number("density", dim::density);
-      ref->require_positive("length", L);
-      ref->require_positive("stress", E);
-      ref->require_positive("density", rho);
-      u = UnitSystem::normalised(L, E, rho);
-    }
+UnitSystem parse_units(const CaseNode& root) {
+  const auto u = root.optional_child("units");
+  if (!u) return UnitSystem::normalised_without_reference();
+  if (!u->is_map()) {
+    const std::string s = root.choice("units", {"SI", "normalised"});
+    return s == "SI" ? UnitSystem::si() : UnitSystem::normalised_without_reference();
   }
-  doc.set_units(u);
-  return u;
+  const std::string s = u->choice_or("system", {"SI", "normalised"}, "normalised");
+  const auto ref = u->optional_child("reference");
+  if (s == "SI") {
+    if (ref) u->fail_key("reference", "SI units take no reference scales");
+    return UnitSystem::si();
+  }
+  if (!ref) return UnitSystem::normalised_without_reference();
+  // Reference scales are read as SI quantities whatever the document's units are.
+  auto si_value = [&](const std::string& key, Dimension d) {
+    std::string err;
+    const auto q = parse_quantity(ref->string(key), &err);
+    if (!q) ref->fail_key(key, err);
+    if (q->dimension != d && q->dimension != dim::none)
+      ref->fail_key(key, "wrong dimension: expected " + d.str());
+    if (!(q->value > 0)) ref->fail_key(key, "must be positive");
+    return q->value;
+  };
+  return UnitSystem::normalised(si_value("length", dim::length), si_value("stress", dim::stress),
+                                si_value("density", dim::density));
 }
 
 }  // namespace hfdem

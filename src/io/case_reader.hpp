@@ -100,8 +100,10 @@ class CaseNode {
 // Reads the root key `units` (default: normalised without reference scales):
 //   units: SI | normalised
 //   units: {system: normalised, reference: {length: "1 mm", stress: "60 GPa", density: "2650 kg/m^3"}}
-// and tells the document, so quantities written with a unit convert.
-UnitSystem parse_units(CaseDocument& doc);
+// Reference values are read as SI quantities whatever the document's units
+// are, so it may be called again. Callers pass the result to
+// CaseDocument::set_units so that quantities written with a unit convert.
+UnitSystem parse_units(const CaseNode& root);
 
 // Edit distance used for "did you mean" suggestions.
 std::size_t edit_distance(const std::string& a, const std::string& b);

@@ -50,7 +50,7 @@ std::unique_ptr<BuiltCase> load_case(const std::string& path) {
       root.fail_key("fractures", "the coupled flow model runs in 2-D (dimension: 2)");
     fractures_node = root.child("fractures");
     out->flow.case_file = path;
-    out->flow.units = parse_units(doc);
+    out->flow.units = parse_units(root);
     out->flow.fluid = parse_fluid(root.child("fluid"));
     if (auto f = root.optional_child("flow")) out->flow.flow = parse_flow(*f, out->flow.fluid);
     else {

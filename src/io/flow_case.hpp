@@ -7,9 +7,9 @@
 #include <vector>
 
 #include "core/units.hpp"
-#include "flow/eigen_solver.hpp"
 #include "flow/laws.hpp"
 #include "flow/network.hpp"
+#include "flow/solver.hpp"
 #include "flow/steady_flow.hpp"
 #include "fractures/fracture.hpp"
 #include "io/case_reader.hpp"
@@ -59,10 +59,6 @@ struct FlowCaseConfig {
   std::string case_file;
 };
 
-// `units: SI | normalised` or `units: {system: normalised, reference: {length:,
-// stress:, density:}}` (reference values in SI, with or without units).
-// Independent of the document's current units, so it may be called again.
-UnitSystem parse_units(CaseNode root);
 DomainConfig parse_domain(CaseNode domain);
 FluidProperties parse_fluid(CaseNode fluid);
 // `base_dir`: where relative CSV paths start (the case file's folder).

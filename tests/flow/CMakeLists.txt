@@ -1,1 +1,9 @@
-# flow tests
+# Fracture and network-flow tests. `unit`: laws, geometry, generators, network
+# building, the solver interface, case parsing and outputs. `verification`:
+# the closed-form cases 12-16 of shared/VERIFICATION.md.
+hfdem_test(test_flow_laws unit hfdem_flow test_flow_laws.cpp)
+hfdem_test(test_fractures unit hfdem_flow test_fractures.cpp)
+hfdem_test(test_network unit hfdem_flow test_network.cpp)
+hfdem_test(test_flow_verification verification hfdem_flow test_flow_verification.cpp)
+hfdem_test(test_flow_solver unit hfdem_flow test_flow_solver.cpp)
+hfdem_test(test_flow_case unit hfdem_flow test_flow_case.cpp)

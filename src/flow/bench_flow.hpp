@@ -1,0 +1,15 @@
+#pragma once
+// `hfdem bench-flow`: timings of network building, assembly and the two
+// solvers. Defined in bench/bench_flow.cpp (compiled into the hfdem
+// executable). Prints one JSON line per network size and solver:
+//   {"bench":"flow","network":..,"nodes":..,"segments":..,"unknowns":..,
+//    "solver":..,"build_s":..,"assemble_s":..,"solve_cold_s":..,
+//    "solve_warm_s":..,"factorize_warm_s":..,"iterations_cold":..,
+//    "iterations_warm":..,"residual":..,"converged":..}
+// Sizes: nodes_target / 100, / 10 and nodes_target (at least 100 nodes).
+// solve_cold_s: the first solve (pattern, symbolic analysis, assembly,
+// factorisation, solve); solve_warm_s: the mean over `repeats` solves after
+// the apertures change by up to 1% (refill, refactorise, solve; CG warm-started).
+namespace hfdem {
+int bench_flow_main(int nodes_target, bool stochastic, int repeats);
+}

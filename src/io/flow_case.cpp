@@ -1,0 +1,391 @@
+#include "io/flow_case.hpp"
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+
+#include "fractures/generators.hpp"
+#include "io/flow_output.hpp"
+
+namespace hfdem {
+
+namespace {
+
+constexpr Dimension per_area{-2, 0, 0};
+constexpr Dimension per_length{-1, 0, 0};
+
+Vec3 point_of(const std::vector<double>& v) { return {v[0], v[1], v.size() == 3 ? v[2] : 0.0}; }
+
+Vec3 read_point(const CaseNode& n, const std::string& key) {
+  const auto v = n.numbers(key, dim::length);
+  if (v.size() != 2 && v.size() != 3) n.fail_key(key, "expected a point [x, y] or [x, y, z]");
+  return point_of(v);
+}
+
+Vec3 read_direction(const CaseNode& n, const std::string& key) {
+  const auto v = n.numbers(key);
+  if (v.size() != 3) n.fail_key(key, "expected a direction [x, y, z]");
+  const Vec3 d = point_of(v);
+  if (!(norm(d) > 0)) n.fail_key(key, "the direction must not be zero");
+  return d;
+}
+
+// A sequence item [x, y] or [x, y, z] of lengths.
+Vec3 item_point(const CaseNode& item) {
+  if (!item.is_sequence()) item.fail("expected a point [x, y]");
+  const auto xs = item.items();
+  if (xs.size() != 2 && xs.size() != 3) item.fail("expected a point [x, y] or [x, y, z]");
+  std::vector<double> v;
+  for (const auto& x : xs) v.push_back(x.as_number(dim::length));
+  return point_of(v);
+}
+
+DomainBox read_box(const CaseNode& n) {
+  DomainBox b{read_point(n, "min"), read_point(n, "max")};
+  if (!(b.hi.x > b.lo.x) || !(b.hi.y > b.lo.y)) n.fail_key("max", "max must exceed min in x and y");
+  return b;
+}
+
+double positive_length(const CaseNode& n, const std::string& key) {
+  const double v = n.number(key, dim::length);
+  n.require_positive(key, v);
+  return v;
+}
+
+// An initial aperture: the entry's own, else the section default; must be > 0.
+double aperture_of(const CaseNode& n, double fallback) {
+  const double e = n.number_or("aperture", fallback, dim::length);
+  if (!(e > 0) || !std::isfinite(e)) {
+    if (n.has("aperture")) n.require_positive("aperture", e);
+    n.fail("no aperture: give 'aperture' here or a default 'fractures.aperture' (a positive length)");
+  }
+  return e;
+}
+
+bool inside_domain(const Fracture2D& f, const DomainBox& box) {
+  for (std::size_t k = 1; k < f.points.size(); ++k) {
+    const auto c = clip_segment_xy(f.points[k - 1], f.points[k], box);
+    if (c && (c->t1 - c->t0) * length_xy(f.points[k - 1], f.points[k]) > 0) return true;
+  }
+  return false;
+}
+
+// Pressure given as `key: p`, or as `key: {pressure: p}` or `key: {head: h}`.
+double pressure_value(const CaseNode& parent, const std::string& key, const FluidProperties& fluid) {
+  const CaseNode c = parent.child(key);
+  if (!c.is_map()) return parent.number(key, dim::stress);
+  const bool p = c.has("pressure"), h = c.has("head");
+  if (p == h) c.fail("give exactly one of 'pressure' or 'head'");
+  if (p) return c.number("pressure", dim::stress);
+  if (!(fluid.gravity > 0)) c.fail_key("head", "a head needs fluid.gravity > 0 (p = rho_f g h)");
+  return fluid.pressure_from_head(c.number("head", dim::length));
+}
+
+OrientationSpec parse_orientation(const CaseNode& n) {
+  OrientationSpec o;
+  const std::string law = n.choice_or("distribution", {"fixed", "uniform", "von_mises", "normal"}, "fixed");
+  o.mean_deg = n.number_or("mean", 0.0);
+  if (law == "fixed") o.law = OrientationLaw::fixed;
+  else if (law == "uniform") o.law = OrientationLaw::uniform;
+  else if (law == "von_mises") {
+    o.law = OrientationLaw::von_mises;
+    o.kappa = n.number("kappa");
+    n.require_nonnegative("kappa", o.kappa);
+  } else {
+    o.law = OrientationLaw::normal;
+    o.sd_deg = n.number("sd");
+    n.require_nonnegative("sd", o.sd_deg);
+  }
+  return o;
+}
+
+LengthSpec parse_length(const CaseNode& n) {
+  LengthSpec l;
+  const std::string law = n.choice_or("distribution", {"constant", "power_law", "log_normal"}, "constant");
+  if (law == "constant") {
+    l.law = LengthLaw::constant;
+    l.value = positive_length(n, "value");
+  } else if (law == "power_law") {
+    l.law = LengthLaw::power_law;
+    l.exponent = n.number("exponent");
+    l.min = positive_length(n, "min");
+    l.max = positive_length(n, "max");
+    if (!(l.max > l.min)) n.fail_key("max", "max must exceed min");
+  } else {
+    l.law = LengthLaw::log_normal;
+    l.mean = positive_length(n, "mean");
+    l.sd = n.number("sd", dim::length);
+    n.require_nonnegative("sd", l.sd);
+  }
+  return l;
+}
+
+std::vector<Fracture2D> parse_regular(const CaseNode& n, const DomainBox& domain, double aperture, int set) {
+  RegularSetSpec s;
+  s.angle_deg = n.number("angle");
+  s.spacing = positive_length(n, "spacing");
+  s.offset = n.number_or("offset", 0.5 * s.spacing, dim::length);
+  n.require_nonnegative("offset", s.offset);
+  s.aperture = aperture;
+  s.set = set;
+  if (auto r = n.optional_child("region")) s.region = read_box(*r);
+  return regular_set(s, domain);
+}
+
+std::vector<Fracture2D> parse_stochastic(const CaseNode& n, const DomainBox& domain, double aperture, int set) {
+  StochasticSetSpec s;
+  s.seed = static_cast<std::uint64_t>(n.integer_or("seed", 1));
+  s.aperture = aperture;
+  s.set = set;
+  const CaseNode d = n.child("density");
+  const bool p20 = d.has("p20"), p21 = d.has("p21");
+  if (p20 == p21) d.fail("give exactly one of 'p20' (fractures per unit area) or 'p21' (length per unit area)");
+  s.measure = p20 ? DensityMeasure::p20 : DensityMeasure::p21;
+  s.density = p20 ? d.number("p20", per_area) : d.number("p21", per_length);
+  d.require_positive(p20 ? "p20" : "p21", s.density);
+  s.orientation = parse_orientation(n.child("orientation"));
+  s.length = parse_length(n.child("length"));
+  if (auto r = n.optional_child("region")) s.region = read_box(*r);
+  const DomainBox box = s.region.value_or(domain);
+  const double area = box.width() * box.height();
+  const double expected = p20 ? s.density * area : s.density * area / mean_length(s.length);
+  if (expected > 2e7) d.fail("this density gives about " + std::to_string(expected) + " fractures; the limit is 2e7");
+  return stochastic_set(s, domain);
+}
+
+void parse_list(const CaseNode& n, double aperture, int set, const DomainBox& domain, std::vector<Fracture2D>& f2,
+                std::vector<Fracture3D>& f3) {
+  for (const CaseNode& item : n.child("fractures").items()) {
+    const double e = aperture_of(item, aperture);
+    if (item.has("points")) {
+      Fracture2D f;
+      for (const CaseNode& p : item.child("points").items()) f.points.push_back(item_point(p));
+      if (f.points.size() < 2) item.fail_key("points", "a fracture needs 2 or more points");
+      f.aperture = e;
+      f.set = set;
+      if (!inside_domain(f, domain)) item.fail("the fracture lies entirely outside the domain");
+      f2.push_back(std::move(f));
+      continue;
+    }
+    const std::string shape = item.choice("shape", {"disc", "rectangle"});
+    const Vec3 c = read_point(item, "centre"), normal = read_direction(item, "normal");
+    Fracture3D f;
+    if (shape == "disc") {
+      f = Fracture3D::disc(c, normal, positive_length(item, "radius"), e);
+    } else {
+      const auto len = item.numbers("length", dim::length);
+      if (len.size() != 2 || !(len[0] > 0) || !(len[1] > 0))
+        item.fail_key("length", "expected two positive side lengths [along axis, across]");
+      f = Fracture3D::rectangle(c, normal, read_direction(item, "axis"), len[0], len[1], e);
+    }
+    f.set = set;
+    f3.push_back(f);
+  }
+}
+
+}  // namespace
+
+FlowSettings default_flow_settings() {
+  FlowSettings s;
+  for (BoundarySide side : {side_xmin, side_xmax, side_ymin, side_ymax}) s.sides.push_back({side, 0.0});
+  return s;
+}
+
+
+DomainConfig parse_domain(CaseNode domain) {
+  DomainConfig d;
+  d.box = read_box(domain);
+  d.thickness = domain.number_or("thickness", 1.0, dim::length);
+  domain.require_positive("thickness", d.thickness);
+  return d;
+}
+
+FluidProperties parse_fluid(CaseNode fluid) {
+  FluidProperties f;
+  f.viscosity = fluid.number("viscosity", dim::viscosity);
+  fluid.require_positive("viscosity", f.viscosity);
+  f.density = fluid.number("density", dim::density);
+  fluid.require_positive("density", f.density);
+  f.gravity = fluid.number_or("gravity", 0.0, dim::acceleration);
+  fluid.require_nonnegative("gravity", f.gravity);
+  return f;
+}
+
+FractureSet parse_fractures(CaseNode fractures, const DomainBox& domain, const std::string& base_dir) {
+  const double default_aperture = fractures.number_or("aperture", 0.0, dim::length);
+  if (fractures.has("aperture")) fractures.require_positive("aperture", default_aperture);
+  std::vector<Fracture2D> f2;
+  std::vector<Fracture3D> f3;
+  const auto sets = fractures.child("sets").items();
+  if (sets.empty()) fractures.fail_key("sets", "the list of fracture sets is empty");
+  for (int k = 0; k < static_cast<int>(sets.size()); ++k) {
+    const CaseNode& s = sets[k];
+    const std::string type = s.choice("type", {"regular", "stochastic", "list", "csv"});
+    std::vector<Fracture2D> made;
+    if (type == "list") {
+      parse_list(s, default_aperture, k, domain, f2, f3);
+      continue;
+    }
+    if (type == "csv") {
+      const double e = s.number_or("aperture", default_aperture, dim::length);
+      if (s.has("aperture")) s.require_positive("aperture", e);
+      std::filesystem::path file = s.string("file");
+      if (file.is_relative()) file = std::filesystem::path(base_dir) / file;
+      if (!std::ifstream(file)) s.fail_key("file", "cannot open the fracture CSV file " + file.string());
+      made = read_fracture_csv(file.string(), e, s.path() + ".file", k);
+      for (std::size_t i = 0; i < made.size(); ++i)
+        if (!inside_domain(made[i], domain))
+          s.fail_key("file", "fracture " + std::to_string(i + 1) + " of " + file.string() +
+                                 " lies entirely outside the domain");
+    } else {
+      const double e = aperture_of(s, default_aperture);
+      made = type == "regular" ? parse_regular(s, domain, e, k) : parse_stochastic(s, domain, e, k);
+      std::erase_if(made, [&](const Fracture2D& f) { return !inside_domain(f, domain); });
+      if (made.empty()) s.fail("this set puts no fracture inside the domain");
+    }
+    f2.insert(f2.end(), made.begin(), made.end());
+  }
+  return FractureSet(std::move(f2), std::move(f3));
+}
+
+FlowSettings parse_flow(CaseNode flow, const FluidProperties& fluid) {
+  FlowSettings s;
+  s.key_path = flow.path();
+  s.mark = flow.mark();
+  s.solver = flow.choice_or("solver", {"ldlt", "cg"}, "ldlt");
+  s.cg.tolerance = flow.number_or("tolerance", s.cg.tolerance);
+  flow.require_positive("tolerance", s.cg.tolerance);
+  const long long it = flow.integer_or("max_iterations", 0);
+  if (it < 0 || it > 1000000000) flow.fail_key("max_iterations", "must be in [0, 1e9] (0: twice the unknowns)");
+  s.cg.max_iterations = static_cast<int>(it);
+  s.network.snap_tolerance = flow.number_or("snap_tolerance", s.network.snap_tolerance);
+  flow.require_range("snap_tolerance", s.network.snap_tolerance, 0.0, 1e-3);
+
+  const auto b = flow.optional_child("boundary");
+  if (!b) {
+    s.sides = default_flow_settings().sides;
+  } else if (!b->is_map()) {
+    if (flow.string("boundary") != "none")
+      flow.fail_key("boundary", "expected a map of sides (xmin, xmax, ymin, ymax) or 'none'");
+  } else {
+    for (BoundarySide side : {side_xmin, side_xmax, side_ymin, side_ymax})
+      if (b->has(side_name(side))) s.sides.push_back({side, pressure_value(*b, side_name(side), fluid)});
+    if (s.sides.empty()) b->fail("names no side; use xmin, xmax, ymin, ymax (or boundary: none)");
+  }
+
+  if (const auto wells = flow.optional_child("wells")) {
+    for (const CaseNode& w : wells->items()) {
+      WellSpec well;
+      well.key_path = w.path();
+      well.mark = w.mark();
+      well.position = read_point(w, "position");
+      const bool p = w.has("pressure"), h = w.has("head"), q = w.has("rate");
+      if (int(p) + int(h) + int(q) != 1) w.fail("give exactly one of 'pressure', 'head' or 'rate'");
+      if (q) {
+        well.control = WellControl::rate;
+        well.value = w.number("rate", dim::flow_rate);
+      } else {
+        well.control = WellControl::pressure;
+        if (p) well.value = w.number("pressure", dim::stress);
+        else {
+          if (!(fluid.gravity > 0)) w.fail_key("head", "a head needs fluid.gravity > 0 (p = rho_f g h)");
+          well.value = fluid.pressure_from_head(w.number("head", dim::length));
+        }
+      }
+      well.attach = w.choice_or("attach", {"node", "segment"}, "node") == "node" ? WellAttach::nearest_node
+                                                                                 : WellAttach::segment;
+      s.wells.push_back(well);
+    }
+  }
+  return s;
+}
+
+FlowCaseConfig parse_flow_case(CaseNode root) {
+  FlowCaseConfig c;
+  c.case_file = root.mark().file;
+  c.units = parse_units(root);
+  c.domain = parse_domain(root.child("domain"));
+  c.fluid = parse_fluid(root.child("fluid"));
+  const std::string base_dir = std::filesystem::path(c.case_file).parent_path().string();
+  const CaseNode fr = root.child("fractures");
+  c.fractures = parse_fractures(fr, c.domain.box, base_dir);
+  if (!c.fractures.fractures_3d().empty())
+    fr.fail("the flow network is built from 2-D fractures (points); 3-D discs and rectangles serve bond cutting");
+  if (const auto f = root.optional_child("flow")) {
+    c.flow = parse_flow(*f, c.fluid);
+  } else {
+    c.flow = default_flow_settings();
+    c.flow.mark = root.mark();
+  }
+  return c;
+}
+
+FlowCaseConfig load_flow_case(const std::string& path) {
+  CaseDocument doc = CaseDocument::from_file(path);
+  doc.set_units(parse_units(doc.root()));
+  FlowCaseConfig c = parse_flow_case(doc.root());
+  doc.reject_unknown_keys();
+  return c;
+}
+
+FlowProblem setup_flow_problem(const FlowCaseConfig& c) {
+  FlowProblem p;
+  p.network = build_network_2d(c.fractures, c.domain.box, c.flow.network, &p.build);
+  if (p.network.nodes.empty())
+    throw InputError("fractures", {c.case_file, 0, 0}, "no fracture lies inside the domain: the network is empty");
+  const double tol = c.flow.network.snap_tolerance * c.domain.box.diagonal_xy();
+  for (const WellSpec& w : c.flow.wells) {
+    const int node = w.attach == WellAttach::segment ? insert_node_on_nearest_segment(p.network, w.position, tol)
+                                                     : nearest_node(p.network, w.position);
+    p.well_nodes.push_back(node);
+    p.well_distance.push_back(length_xy(p.network.nodes[node].position, w.position));
+  }
+  p.boundary = FlowBoundary(p.network.nodes.size());
+  for (const SideCondition& s : c.flow.sides) fix_sides(p.boundary, p.network, s.side, s.pressure);
+  for (std::size_t k = 0; k < c.flow.wells.size(); ++k) {
+    const WellSpec& w = c.flow.wells[k];
+    const int node = p.well_nodes[k];
+    if (w.control == WellControl::pressure) {
+      p.boundary.fix(node, w.value);
+    } else {
+      if (p.boundary.is_fixed(node))
+        throw InputError(w.key_path, w.mark,
+                         "the well attaches to node " + std::to_string(node) +
+                             ", which has a fixed pressure: its rate would be absorbed; move the well");
+      p.boundary.add_source(node, w.value);
+    }
+  }
+  // A rate well needs a fixed pressure somewhere in its cluster, or no steady state exists.
+  std::vector<char> cluster_fixed(static_cast<std::size_t>(p.network.cluster_count), 0);
+  for (std::size_t i = 0; i < p.network.nodes.size(); ++i)
+    if (p.boundary.is_fixed(i)) cluster_fixed[p.network.nodes[i].cluster] = 1;
+  for (std::size_t k = 0; k < c.flow.wells.size(); ++k)
+    if (c.flow.wells[k].control == WellControl::rate && !cluster_fixed[p.network.nodes[p.well_nodes[k]].cluster])
+      throw InputError(c.flow.wells[k].key_path, c.flow.wells[k].mark,
+                       "the well attaches to node " + std::to_string(p.well_nodes[k]) +
+                           ", whose cluster of connected fractures has no fixed-pressure node: a rate "
+                           "well there has no steady state");
+  if (p.boundary.fixed_count() == 0)
+    throw InputError(c.flow.key_path + ".boundary", c.flow.mark,
+                     "no node of the network has a fixed pressure (no fracture reaches a fixed side and no "
+                     "pressure well): the steady problem has no unique solution");
+  return p;
+}
+
+int run_flow_command(const std::string& case_path, const std::string& out_dir, bool force) {
+  const FlowCaseConfig cfg = load_flow_case(case_path);
+  if (std::filesystem::exists(out_dir) && !force)
+    throw InputError("", {out_dir, 0, 0}, "the output directory exists; pass --force to write into it");
+  const FlowProblem problem = setup_flow_problem(cfg);
+  auto solver = make_flow_solver(cfg.flow.solver, cfg.flow.cg);
+  FlowSolution sol;
+  solve_steady_flow(problem.network, problem.boundary, CubicLaw{cfg.fluid.viscosity, cfg.domain.thickness},
+                    cfg.fluid, *solver, sol);
+  std::filesystem::create_directories(out_dir);
+  write_flow_outputs(out_dir, cfg, problem, sol);
+  print_flow_report(std::cout, cfg, problem, sol, out_dir);
+  return sol.report.converged ? 0 : 1;
+}
+
+}  // namespace hfdem

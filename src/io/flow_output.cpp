@@ -1,0 +1,231 @@
+#include "io/flow_output.hpp"
+
+#include <bit>
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <fstream>
+#include <iomanip>
+#include <ostream>
+#include <sstream>
+#include <stdexcept>
+#include <vector>
+
+#include "io/flow_case.hpp"
+
+namespace hfdem {
+
+namespace {
+
+static_assert(std::endian::native == std::endian::little, "network.vtp is written little-endian");
+
+// Numbers with 15 significant digits; every NaN as "nan".
+struct Num {
+  double v;
+};
+std::ostream& operator<<(std::ostream& os, Num n) {
+  if (std::isnan(n.v)) return os << "nan";
+  return os << std::setprecision(15) << n.v;
+}
+
+// One inline binary DataArray: a UInt64 byte count, then the data, each
+// base64-encoded on its own (VTK's layout for uncompressed binary data).
+template <class T>
+void data_array(std::ostream& os, const char* type, const char* name, int components, const std::vector<T>& v) {
+  const std::uint64_t bytes = v.size() * sizeof(T);
+  os << "        <DataArray type=\"" << type << "\" Name=\"" << name << "\" NumberOfComponents=\"" << components
+     << "\" format=\"binary\">\n          " << base64_encode(&bytes, sizeof bytes)
+     << base64_encode(v.data(), bytes) << "\n        </DataArray>\n";
+}
+
+std::ofstream open_out(const std::string& path) {
+  std::ofstream f(path, std::ios::binary);
+  if (!f) throw std::runtime_error("cannot write " + path);
+  return f;
+}
+
+std::string sides_text(std::uint8_t s) {
+  std::string out;
+  for (BoundarySide b : {side_xmin, side_xmax, side_ymin, side_ymax})
+    if (s & b) out += (out.empty() ? "" : "+") + std::string(side_name(b));
+  return out;
+}
+
+}  // namespace
+
+std::string base64_encode(const void* data, std::size_t bytes) {
+  static const char* table = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  const auto* p = static_cast<const unsigned char*>(data);
+  std::string out;
+  out.reserve((bytes + 2) / 3 * 4);
+  for (std::size_t i = 0; i < bytes; i += 3) {
+    const unsigned b0 = p[i], b1 = i + 1 < bytes ? p[i + 1] : 0u, b2 = i + 2 < bytes ? p[i + 2] : 0u;
+    const unsigned w = (b0 << 16) | (b1 << 8) | b2;
+    out += table[(w >> 18) & 63];
+    out += table[(w >> 12) & 63];
+    out += i + 1 < bytes ? table[(w >> 6) & 63] : '=';
+    out += i + 2 < bytes ? table[w & 63] : '=';
+  }
+  return out;
+}
+
+void write_nodes_csv(std::ostream& os, const FlowNetwork& net, const FlowBoundary& bc, const FlowSolution& sol) {
+  os << "id,x,y,z,pressure,head,aperture,cluster,fixed,initial_aperture,sides,boundary_flow\n";
+  for (std::size_t i = 0; i < net.nodes.size(); ++i) {
+    const FlowNode& n = net.nodes[i];
+    os << i << ',' << Num{n.position.x} << ',' << Num{n.position.y} << ',' << Num{n.position.z} << ','
+       << Num{sol.pressure[i]} << ',' << Num{sol.head[i]} << ',' << Num{n.aperture} << ',' << n.cluster << ','
+       << (bc.is_fixed(i) ? 1 : 0) << ',' << Num{n.initial_aperture} << ',' << sides_text(n.sides) << ','
+       << Num{sol.balance.boundary_flow[i]} << '\n';
+  }
+}
+
+void write_segments_csv(std::ostream& os, const FlowNetwork& net, const FlowSolution& sol) {
+  os << "id,node_a,node_b,length,aperture,conductance,flow,fracture\n";
+  for (std::size_t s = 0; s < net.segments.size(); ++s) {
+    const FlowSegment& g = net.segments[s];
+    os << s << ',' << g.a << ',' << g.b << ',' << Num{g.length} << ',' << Num{net.segment_aperture(s)} << ','
+       << Num{sol.conductance[s]} << ',' << Num{sol.balance.segment_flow[s]} << ',' << g.fracture << '\n';
+  }
+}
+
+void write_network_vtp(std::ostream& os, const FlowNetwork& net, const FlowBoundary& bc, const FlowSolution& sol) {
+  const std::size_t n = net.nodes.size(), m = net.segments.size();
+  std::vector<double> xyz, aperture(n), initial(n), seg_aperture(m), length(m);
+  std::vector<std::int32_t> cluster(n), fixed(n), sides(n), fracture(m);
+  std::vector<std::int64_t> connectivity, offsets;
+  for (std::size_t i = 0; i < n; ++i) {
+    const FlowNode& nd = net.nodes[i];
+    xyz.insert(xyz.end(), {nd.position.x, nd.position.y, nd.position.z});
+    aperture[i] = nd.aperture;
+    initial[i] = nd.initial_aperture;
+    cluster[i] = nd.cluster;
+    fixed[i] = bc.is_fixed(i) ? 1 : 0;
+    sides[i] = nd.sides;
+  }
+  for (std::size_t s = 0; s < m; ++s) {
+    connectivity.insert(connectivity.end(), {net.segments[s].a, net.segments[s].b});
+    offsets.push_back(static_cast<std::int64_t>(2 * (s + 1)));
+    seg_aperture[s] = net.segment_aperture(s);
+    length[s] = net.segments[s].length;
+    fracture[s] = net.segments[s].fracture;
+  }
+  os << "<?xml version=\"1.0\"?>\n"
+     << "<VTKFile type=\"PolyData\" version=\"1.0\" byte_order=\"LittleEndian\" header_type=\"UInt64\">\n"
+     << "  <PolyData>\n"
+     << "    <Piece NumberOfPoints=\"" << n << "\" NumberOfVerts=\"0\" NumberOfLines=\"" << m
+     << "\" NumberOfStrips=\"0\" NumberOfPolys=\"0\">\n"
+     << "      <PointData Scalars=\"pressure\">\n";
+  data_array(os, "Float64", "pressure", 1, sol.pressure);
+  data_array(os, "Float64", "head", 1, sol.head);
+  data_array(os, "Float64", "aperture", 1, aperture);
+  data_array(os, "Float64", "initial_aperture", 1, initial);
+  data_array(os, "Float64", "boundary_flow", 1, sol.balance.boundary_flow);
+  data_array(os, "Int32", "cluster", 1, cluster);
+  data_array(os, "Int32", "fixed", 1, fixed);
+  data_array(os, "Int32", "sides", 1, sides);
+  os << "      </PointData>\n      <CellData Scalars=\"flow\">\n";
+  data_array(os, "Float64", "flow", 1, sol.balance.segment_flow);
+  data_array(os, "Float64", "aperture", 1, seg_aperture);
+  data_array(os, "Float64", "length", 1, length);
+  data_array(os, "Float64", "conductance", 1, sol.conductance);
+  data_array(os, "Int32", "fracture", 1, fracture);
+  os << "      </CellData>\n      <Points>\n";
+  data_array(os, "Float64", "Points", 3, xyz);
+  os << "      </Points>\n      <Lines>\n";
+  data_array(os, "Int64", "connectivity", 1, connectivity);
+  data_array(os, "Int64", "offsets", 1, offsets);
+  os << "      </Lines>\n    </Piece>\n  </PolyData>\n</VTKFile>\n";
+}
+
+nlohmann::json flow_summary(const FlowNetwork& net, const FlowSolution& sol) {
+  const SolveReport& r = sol.report;
+  const FlowBalance& b = sol.balance;
+  nlohmann::json j;
+  j["nodes"] = net.nodes.size();
+  j["segments"] = net.segments.size();
+  j["clusters"] = r.clusters;
+  j["clusters_isolated"] = r.clusters_isolated;
+  j["nodes_isolated"] = r.nodes_isolated;
+  j["isolated_source"] = r.isolated_source;
+  j["fixed_nodes"] = r.fixed_nodes;
+  j["unknowns"] = r.unknowns;
+  j["total_inflow"] = b.total_inflow;
+  j["total_outflow"] = b.total_outflow;
+  j["mass_balance_relative"] = b.mass_balance_relative;
+  j["max_node_residual_relative"] = b.max_residual_relative;
+  j["solver"] = r.solver;
+  j["converged"] = r.converged;
+  j["iterations"] = r.iterations;
+  j["residual"] = r.residual;
+  j["mean_aperture_ratio"] = sol.ratios.mean_aperture;
+  j["permeability_ratio"] = sol.ratios.permeability;
+  return j;
+}
+
+void write_flow_outputs(const std::string& out_dir, const FlowCaseConfig& cfg, const FlowProblem& problem,
+                        const FlowSolution& sol) {
+  const FlowNetwork& net = problem.network;
+  {
+    auto f = open_out(out_dir + "/nodes.csv");
+    write_nodes_csv(f, net, problem.boundary, sol);
+  }
+  {
+    auto f = open_out(out_dir + "/segments.csv");
+    write_segments_csv(f, net, sol);
+  }
+  {
+    auto f = open_out(out_dir + "/network.vtp");
+    write_network_vtp(f, net, problem.boundary, sol);
+  }
+  nlohmann::json j = flow_summary(net, sol);
+  j["units"] = cfg.units.name();
+  j["case"] = cfg.case_file;
+  nlohmann::json wells = nlohmann::json::array();
+  for (std::size_t k = 0; k < cfg.flow.wells.size(); ++k) {
+    const int node = problem.well_nodes[k];
+    const WellSpec& w = cfg.flow.wells[k];
+    const double rate = w.control == WellControl::rate ? w.value : sol.balance.boundary_flow[node];
+    wells.push_back({{"node", node},
+                     {"position", {w.position.x, w.position.y}},
+                     {"distance_to_node", problem.well_distance[k]},
+                     {"control", w.control == WellControl::rate ? "rate" : "pressure"},
+                     {"pressure", sol.pressure[node]},
+                     {"rate", rate}});
+  }
+  j["wells"] = wells;
+  auto f = open_out(out_dir + "/flow_summary.json");
+  f << j.dump(2) << '\n';
+}
+
+void print_flow_report(std::ostream& os, const FlowCaseConfig& cfg, const FlowProblem& problem,
+                       const FlowSolution& sol, const std::string& out_dir) {
+  const SolveReport& r = sol.report;
+  const FlowBalance& b = sol.balance;
+  std::ostringstream s;
+  s << std::setprecision(6);
+  s << "flow network: " << problem.network.nodes.size() << " nodes (" << problem.build.intersections
+    << " intersections, " << problem.build.boundary_nodes << " on the boundary, " << problem.build.tips
+    << " tips), " << problem.network.segments.size() << " segments\n";
+  s << "clusters: " << r.clusters << ", isolated (not solved): " << r.clusters_isolated << " with "
+    << r.nodes_isolated << " nodes\n";
+  s << "solver " << r.solver << ": " << r.unknowns << " unknowns, " << r.fixed_nodes << " fixed nodes, "
+    << (r.converged ? "converged" : "NOT CONVERGED") << ", iterations " << r.iterations << ", residual "
+    << r.residual << "\n";
+  s << "mass balance: inflow " << b.total_inflow << ", outflow " << b.total_outflow << ", relative imbalance "
+    << b.mass_balance_relative << ", max node residual " << b.max_residual_relative << "\n";
+  for (std::size_t k = 0; k < cfg.flow.wells.size(); ++k) {
+    const int node = problem.well_nodes[k];
+    const double rate = cfg.flow.wells[k].control == WellControl::rate ? cfg.flow.wells[k].value
+                                                                      : b.boundary_flow[node];
+    s << "well " << k << ": node " << node << " (" << problem.well_distance[k] << " from its position), pressure "
+      << sol.pressure[node] << ", rate " << rate << "\n";
+  }
+  if (r.isolated_source > 0) s << "warning: sources of total " << r.isolated_source << " lie in isolated clusters\n";
+  s << "eq. 22: mean aperture ratio " << sol.ratios.mean_aperture << ", permeability ratio "
+    << sol.ratios.permeability << "\n";
+  s << "wrote " << out_dir << "/{nodes.csv, segments.csv, network.vtp, flow_summary.json}\n";
+  os << s.str();
+}
+
+}  // namespace hfdem

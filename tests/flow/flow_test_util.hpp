@@ -1,0 +1,43 @@
+#pragma once
+// Small networks for the flow tests.
+#include <vector>
+
+#include "flow/network.hpp"
+#include "fractures/generators.hpp"
+
+namespace hfdem::test {
+
+// Nodes at the given x on the line y = 0, segments between neighbours.
+inline FlowNetwork chain(const std::vector<double>& x, const std::vector<double>& apertures) {
+  FlowNetwork net;
+  net.domain = {{x.front(), -1, 0}, {x.back(), 1, 0}};
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    FlowNode n;
+    n.position = {x[i], 0, 0};
+    n.aperture = n.initial_aperture = apertures[i];
+    net.nodes.push_back(n);
+  }
+  for (std::size_t i = 0; i + 1 < x.size(); ++i)
+    net.segments.push_back({static_cast<int>(i), static_cast<int>(i + 1), x[i + 1] - x[i], 0});
+  classify_nodes(net, 1e-12);
+  label_clusters(net);
+  return net;
+}
+
+// A stochastic network in [0,100]^2 with node apertures perturbed at random
+// (so segments are wedges of different conductance).
+inline FlowNetwork random_network(std::uint64_t seed, double density = 0.012) {
+  const DomainBox box{{0, 0, 0}, {100, 100, 0}};
+  StochasticSetSpec s;
+  s.orientation = {OrientationLaw::uniform, 0, 0, 0};
+  s.length = {LengthLaw::power_law, 0, 2.0, 10.0, 80.0, 0, 0};
+  s.density = density;
+  s.aperture = 0.1;
+  s.seed = seed;
+  FlowNetwork net = build_network_2d(FractureSet(stochastic_set(s, box)), box);
+  Rng rng(seed + 100);
+  for (auto& n : net.nodes) n.aperture = n.initial_aperture = 0.1 * rng.uniform(0.5, 2.0);
+  return net;
+}
+
+}  // namespace hfdem::test
