@@ -26,11 +26,9 @@ material:
     shear_strain: 0.001
     limit_range: [0.94, 1.06] # the paper's perturbation of the thresholds
 damping: 0.7
-walls:                        # servo walls hold sigma1 = sigma2 = 0.0005 [E]
-  x_min: {mode: servo, stress: 0.0005}
-  x_max: {mode: servo, stress: 0.0005}
-  y_min: {mode: servo, stress: 0.0005}
-  y_max: {mode: servo, stress: 0.0005}
+boundary_stress:              # sigma1 = sigma2 = 0.0005 [E] as tractions on the boundary particles
+  x: 0.0005
+  y: 0.0005
 time:
   end_time: 600               # [t0]
 fluid:

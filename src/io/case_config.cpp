@@ -90,8 +90,30 @@ void parse_material(const CaseNode& n, CaseConfig& c) {
   bn->require_nonnegative("gap_tolerance", b.gap_tolerance);
 }
 
+void parse_boundary_stress(const CaseNode& n, CaseConfig& c) {
+  const char* axes[] = {"x", "y", "z"};
+  for (int a = 0; a < (c.dim == Dim::two ? 2 : 3); ++a) {
+    c.boundary_stress[a] = n.number_or(axes[a], 0.0, dim::stress);
+    n.require_nonnegative(axes[a], c.boundary_stress[a]);
+  }
+  c.boundary_band = n.number_or("band", 0.6);
+  n.require_range("band", c.boundary_band, 0.01, 10);
+}
+
 void parse_walls(const CaseNode& n, CaseConfig& c) {
   c.wall_gap = n.number_or("gap", 0.0, dim::length);
+  if (auto cn = n.optional_child("consolidate")) {
+    c.consolidation.enabled = true;
+    if (cn->is_scalar()) c.consolidation.enabled = n.boolean_or("consolidate", true);
+    else {
+      c.consolidation.max_steps = cn->integer_or("max_steps", c.consolidation.max_steps);
+      if (c.consolidation.max_steps < 1) cn->fail_key("max_steps", "must be >= 1");
+      c.consolidation.stress_tolerance = cn->number_or("stress_tolerance", c.consolidation.stress_tolerance);
+      cn->require_range("stress_tolerance", c.consolidation.stress_tolerance, 1e-6, 0.5);
+      c.consolidation.force_ratio = cn->number_or("force_ratio", c.consolidation.force_ratio);
+      cn->require_range("force_ratio", c.consolidation.force_ratio, 1e-9, 0.5);
+    }
+  }
   const char* names[] = {"x_min", "x_max", "y_min", "y_max", "z_min", "z_max"};
   for (int k = 0; k < 6; ++k) {
     auto w = n.optional_child(names[k]);
@@ -128,6 +150,7 @@ void parse_time(const CaseNode& n, CaseConfig& c) {
   t.safety = n.number_or("safety", 0.8);
   n.require_range("safety", t.safety, 0.01, 1.0);
   t.allow_unstable = n.boolean_or("allow_unstable", false);
+  t.energy_check = n.boolean_or("energy_check", true);
   t.steps = n.integer_or("steps", 0);
   t.end_time = n.number_or("end_time", 0.0, dim::time);
   if (t.steps < 0) n.fail_key("steps", "must be zero or positive");
@@ -172,12 +195,22 @@ CaseConfig parse_case(CaseDocument& doc) {
   root.require_range("damping", c.damping, 0.0, 1.0);
   c.gravity = root.vec3_or("gravity", {}, dim::acceleration);
   if (auto w = root.optional_child("walls")) parse_walls(*w, c);
+  if (auto b = root.optional_child("boundary_stress")) parse_boundary_stress(*b, c);
   if (auto t = root.optional_child("time")) parse_time(*t, c);
   if (auto t = root.optional_child("test")) parse_test(*t, c);
   if (auto o = root.optional_child("output")) {
     c.output.interval = o->integer_or("interval", 0);
     if (c.output.interval < 0) o->fail_key("interval", "must be zero (automatic) or positive");
     c.output.vtk = o->boolean_or("vtk", true);
+  }
+  if (auto k = root.optional_child("checkpoint")) {
+    if (!k->is_map()) root.fail_key("checkpoint", "must be a mapping, e.g. {interval: 10000, keep: 3}");
+    c.checkpoint.enabled = k->boolean_or("enabled", true);
+    c.checkpoint.interval = k->integer_or("interval", 0);
+    if (c.checkpoint.interval < 0) k->fail_key("interval", "must be zero (every ~10 % of the run) or a positive number of steps");
+    long long keep = k->integer_or("keep", 3);
+    if (keep < 1 || keep > 1000000) k->fail_key("keep", "must be an integer >= 1 (the newest checkpoints kept)");
+    c.checkpoint.keep = static_cast<int>(keep);
   }
   if (c.time.steps == 0 && c.time.end_time == 0 && c.test.type == "none")
     root.fail_key("time", "give time.steps or time.end_time (or a test that stops by itself)");

@@ -57,10 +57,18 @@ struct WallConfig {
   double max_speed = 0;     // servo speed limit [velocity]; 0: automatic
 };
 
+struct ConsolidationConfig {
+  bool enabled = false;         // consolidate under servo walls before bonding
+  std::int64_t max_steps = 20000;
+  double stress_tolerance = 0.01;  // |sigma/sigma_target - 1| of every servo wall
+  double force_ratio = 1e-3;       // mean unbalanced force / mean contact force
+};
+
 struct TimeConfig {
   double dt = 0;               // 0: automatic [time]
   double safety = 0.8;         // dt = safety * dt_crit when automatic
   bool allow_unstable = false; // accept a user dt above the estimate
+  bool energy_check = true;    // stop when the kinetic energy exceeds what the loads put in (blow-up)
   std::int64_t steps = 0;      // 0: use end_time
   double end_time = 0;         // [time]
 };
@@ -78,6 +86,12 @@ struct OutputConfig {
   std::vector<double> maps_at;  // times [time] at which to write the CSV maps (coupled runs)
 };
 
+struct CheckpointConfig {
+  bool enabled = true;
+  std::int64_t interval = 0;   // steps between checkpoints; 0: every ~10 % of the run
+  int keep = 3;                // the newest this many are kept in <run>/checkpoints/
+};
+
 struct CaseConfig {
   std::string name = "case";
   std::uint64_t seed = 1;
@@ -89,9 +103,13 @@ struct CaseConfig {
   Vec3 gravity{};
   std::vector<WallConfig> walls;
   double wall_gap = 0;          // walls start this far from the packing [length]
+  ConsolidationConfig consolidation;
+  Vec3 boundary_stress{};       // tractions on the boundary particles [stress], per axis
+  double boundary_band = 0.6;   // boundary particles lie within this many mean diameters of a side
   TimeConfig time;
   TestConfig test;
   OutputConfig output;
+  CheckpointConfig checkpoint;
 };
 
 }  // namespace hfdem

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <utility>
 
 namespace hfdem {
 
@@ -87,6 +88,13 @@ bool LoadingTest::after_step(const Simulation& sim) {
     return true;
   }
   return false;
+}
+
+void LoadingTest::restore(std::vector<StressStrainPoint> curve, const StressStrainPoint& last) {
+  curve_ = std::move(curve);
+  last_ = last;
+  peak_ = 0;
+  for (const auto& q : curve_) peak_ = std::max(peak_, q.axial_stress);
 }
 
 std::vector<NamedValue> LoadingTest::results() const {

@@ -31,6 +31,10 @@ class LoadingTest {
   // E, nu and UCS (uniaxial) or sigma_t (Brazilian), in the run's units.
   std::vector<NamedValue> results() const;
   bool brazilian() const { return cfg_.type == "brazilian"; }
+  // Restart: the measured curve and last point of a checkpoint (the test is
+  // constructed from the initial state as in the original run; the peak
+  // follows from the curve).
+  void restore(std::vector<StressStrainPoint> curve, const StressStrainPoint& last);
 
  private:
   double width(const Simulation& sim) const;

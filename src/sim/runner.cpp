@@ -1,5 +1,6 @@
 #include "sim/runner.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 
@@ -45,9 +46,17 @@ RunControl plan_run(const CaseConfig& c, const Simulation& sim) {
   return rc;
 }
 
-RunSummary run_case(const CaseConfig& c, Simulation& sim, RunObserver& obs) {
+std::int64_t checkpoint_interval(const CaseConfig& c, const RunControl& rc) {
+  if (!c.checkpoint.enabled) return 0;
+  if (c.checkpoint.interval > 0) return c.checkpoint.interval;
+  return std::max<std::int64_t>(1, rc.max_steps / 10);
+}
+
+RunSummary run_case(const CaseConfig& c, Simulation& sim, RunObserver& obs, const RunOptions& opt) {
   RunSummary out;
-  RunControl rc = plan_run(c, sim);
+  RunProgress prog;
+  prog.plan = plan_run(c, sim);
+  const RunControl& rc = prog.plan;
   std::unique_ptr<LoadingTest> test;
   if (c.test.type != "none") test = std::make_unique<LoadingTest>(c.test, sim);
   out.columns = base_columns();
@@ -58,6 +67,12 @@ RunSummary run_case(const CaseConfig& c, Simulation& sim, RunObserver& obs) {
     out.columns.push_back({"platen_force", dim::force});
   }
   obs.extra_columns(out.columns);
+  prog.energy.start(sim);
+  // A restart overwrites the state (and the progress) made from the built case.
+  const bool restarted = opt.checkpoints && opt.checkpoints->restore(sim, test.get(), prog);
+  prog.energy.prepare(sim);
+  const std::int64_t every = opt.checkpoints ? checkpoint_interval(c, rc) : 0;
+  std::int64_t saved_at = restarted ? sim.step_count : -1;
   obs.begin(sim, out.columns);
   auto t0 = std::chrono::steady_clock::now();
   std::vector<double> row;
@@ -70,26 +85,45 @@ RunSummary run_case(const CaseConfig& c, Simulation& sim, RunObserver& obs) {
     obs.extra_values(sim, row);
   };
   make_row();
-  obs.sample(sim, row);
-  obs.snapshot(sim);
-  std::int64_t samples = 0;
+  if (!restarted) {
+    obs.sample(sim, row);
+    obs.snapshot(sim);
+  }
   bool done = false;
   out.stop_reason = "reached the end of the run";
   while (!done && sim.step_count < rc.max_steps) {
+    if (opt.stop && *opt.stop) {
+      out.interrupted = true;
+      break;
+    }
     sim.step();
+    if (c.time.energy_check) prog.energy.after_step(sim);
     if (test && test->after_step(sim)) {
       done = true;
       out.stop_reason = test->stop_reason();
     }
-    if (sim.step_count % rc.interval == 0 || done || sim.step_count == rc.max_steps) {
+    const bool last = done || sim.step_count == rc.max_steps;
+    if (sim.step_count % rc.interval == 0 || last) {
       make_row();
       obs.sample(sim, row);
-      if (++samples % rc.snapshot_every == 0 && !done && sim.step_count != rc.max_steps) obs.snapshot(sim);
+      if (++prog.samples % rc.snapshot_every == 0 && !last) obs.snapshot(sim);
       obs.progress(sim, static_cast<double>(sim.step_count) / static_cast<double>(rc.max_steps));
     }
+    if (every > 0 && !last && sim.step_count % every == 0) {
+      opt.checkpoints->save(sim, test.get(), prog);
+      saved_at = sim.step_count;
+    }
   }
-  if (!done && test && sim.step_count >= rc.max_steps) out.stop_reason = "reached the step limit before the test ended";
-  obs.snapshot(sim);
+  if (out.interrupted) {
+    // The state at a step boundary: a checkpoint to continue from, no extra
+    // series row or snapshot (a restart then gives the uninterrupted outputs).
+    out.stop_reason = "interrupted";
+    if (opt.checkpoints && saved_at != sim.step_count) opt.checkpoints->save(sim, test.get(), prog);
+    make_row();
+  } else {
+    if (!done && test && sim.step_count >= rc.max_steps) out.stop_reason = "reached the step limit before the test ended";
+    obs.snapshot(sim);
+  }
   out.steps = sim.step_count;
   out.time = sim.time;
   out.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -2,6 +2,7 @@
 // Runs a built simulation to its end (steps, end time, or the loading test's
 // own stop) and reports to an observer: series rows at the output interval,
 // snapshots, progress. The observer (io/) writes files; the runner does not.
+#include <csignal>
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -36,6 +37,7 @@ struct RunSummary {
   double time = 0;
   double wall_seconds = 0;
   std::string stop_reason;
+  bool interrupted = false;  // stopped by RunOptions::stop (a signal)
   std::vector<SeriesColumn> columns;
   std::vector<double> final_row;
   std::vector<NamedValue> results;  // from the loading test, if any
@@ -51,6 +53,41 @@ struct RunControl {
 // Steps to run and the output interval for a case.
 RunControl plan_run(const CaseConfig& c, const Simulation& sim);
 
-RunSummary run_case(const CaseConfig& c, Simulation& sim, RunObserver& obs);
+// Steps between checkpoints for a case and its plan (0: none).
+std::int64_t checkpoint_interval(const CaseConfig& c, const RunControl& rc);
+
+// What the run loop carries from step to step besides the Simulation
+// (saved in checkpoints, so that a restart samples, snapshots and checks at
+// the same steps as the uninterrupted run).
+struct RunProgress {
+  RunControl plan;
+  std::int64_t samples = 0;  // series rows written after the initial one
+  EnergyMonitor energy;
+};
+
+// Saves and restores checkpoints; io/ knows the file format, the run loop
+// only says when.
+class RunCheckpointer {
+ public:
+  virtual ~RunCheckpointer() = default;
+  // Once before the first step, after the plan and the loading test are made
+  // from the built (initial) state. A restart overwrites sim, test and
+  // progress here and returns true.
+  virtual bool restore(Simulation& sim, LoadingTest* test, RunProgress& progress) = 0;
+  // After a step (the series row of that step, if any, is already written).
+  virtual void save(const Simulation& sim, const LoadingTest* test, const RunProgress& progress) = 0;
+};
+
+struct RunOptions {
+  RunCheckpointer* checkpoints = nullptr;
+  // Polled before every step; nonzero (set by a signal handler): a
+  // checkpoint is saved and the run stops with stop_reason "interrupted".
+  const volatile std::sig_atomic_t* stop = nullptr;
+};
+
+// Runs to the end. Throws PhysicsError when the state becomes unphysical
+// (non-finite, a particle moving more than its radius in one step, or with
+// c.time.energy_check the kinetic energy above what the loads put in).
+RunSummary run_case(const CaseConfig& c, Simulation& sim, RunObserver& obs, const RunOptions& opt = {});
 
 }  // namespace hfdem

@@ -72,6 +72,60 @@ std::size_t form_bonds(Simulation& sim, const BondConfig& bc, double contact_mod
   return formed;
 }
 
+std::int64_t consolidate(const ConsolidationConfig& cc, Simulation& sim, SetupReport& rep) {
+  bool servo = false;
+  for (const auto& w : sim.walls.wall) servo = servo || w.mode == WallMode::servo;
+  if (!servo) return 0;
+  // Unbonded particles between the servo walls, until every servo wall holds
+  // its stress and the assembly is at rest (PFC's ratio of the mean
+  // unbalanced force to the mean contact force).
+  auto& p = sim.particles;
+  sim.initialise();
+  sim.integrator.dt = 0.8 * sim.critical_timestep().dt_crit;
+  std::vector<WallMode> modes;
+  for (auto& w : sim.walls.wall) {
+    modes.push_back(w.mode);
+    if (w.mode == WallMode::velocity) w.mode = WallMode::fixed;  // platens wait for the test
+  }
+  std::int64_t steps = 0;
+  bool done = false;
+  double ratio = 1, worst = 1;
+  while (!done && steps < cc.max_steps) {
+    sim.step();
+    ++steps;
+    if (steps % 50) continue;
+    worst = 0;
+    for (const auto& w : sim.walls.wall)
+      if (w.mode == WallMode::servo) worst = std::max(worst, std::abs(w.force / w.area / w.target_stress - 1));
+    double fu = 0, fc = 0;
+    std::size_t nc = 0;
+    for (std::size_t i = 0; i < p.size(); ++i) fu += norm(p.a[i]) * p.mass[i];
+    for (double f : sim.contacts.fn)
+      if (f > 0) {
+        fc += f;
+        ++nc;
+      }
+    ratio = nc ? (fu / static_cast<double>(p.size())) / (fc / static_cast<double>(nc)) : 1;
+    done = worst < cc.stress_tolerance && ratio < cc.force_ratio;
+  }
+  if (!done)
+    rep.warnings.push_back("consolidation stopped after " + std::to_string(steps) +
+                           " steps short of equilibrium (wall stress error " + std::to_string(worst) +
+                           ", force ratio " + std::to_string(ratio) + ")");
+  // The consolidated state is the start of the run.
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    p.v[i] = p.w[i] = p.a[i] = p.alpha[i] = {};
+    p.x0[i] = p.x[i];
+  }
+  for (std::size_t k = 0; k < sim.walls.wall.size(); ++k) {
+    sim.walls.wall[k].mode = modes[k];
+    if (modes[k] == WallMode::servo) sim.walls.wall[k].velocity = 0;
+  }
+  sim.time = 0;
+  sim.step_count = 0;
+  return steps;
+}
+
 SetupReport build_simulation(const CaseConfig& case_in, Simulation& sim, const AfterBonds& after_bonds) {
   SetupReport rep;
   CaseConfig c = case_in;
@@ -87,8 +141,6 @@ SetupReport build_simulation(const CaseConfig& case_in, Simulation& sim, const A
   }
   if (p.size() == 0) throw InputError("particles", {}, "the packing holds no particle; check its size");
   sim.contact_params.stiffness_ratio = mat.stiffness_ratio;
-  rep.bonds_formed = form_bonds(sim, mat.bond, mat.modulus, rng);
-  if (after_bonds) rep.bonds_cut = after_bonds(sim);
 
   // Walls around the packing.
   Vec3 lo{1e300, 1e300, 1e300}, hi = -lo;
@@ -105,7 +157,7 @@ SetupReport build_simulation(const CaseConfig& case_in, Simulation& sim, const A
     w.position = wc.side < 0 ? lo[wc.axis] - c.wall_gap : hi[wc.axis] + c.wall_gap;
     w.velocity = wc.mode == WallMode::velocity ? -wc.side * wc.velocity : 0.0;
     w.target_stress = wc.stress;
-    w.max_speed = wc.max_speed;
+    w.max_speed = wc.max_speed > 0 ? wc.max_speed : 1e-3 * std::sqrt(mat.modulus / mat.density);
     sim.walls.wall.push_back(w);
   }
   double rmean = 0;
@@ -114,6 +166,12 @@ SetupReport build_simulation(const CaseConfig& case_in, Simulation& sim, const A
   sim.neighbors = NeighborSearch(0.2 * rmean);
   sim.integrator.damping = c.damping;
   sim.integrator.gravity = c.gravity;
+
+  if (c.consolidation.enabled) rep.consolidation_steps = consolidate(c.consolidation, sim, rep);
+
+  rep.bonds_formed = form_bonds(sim, mat.bond, mat.modulus, rng);
+  if (after_bonds) rep.bonds_cut = after_bonds(sim);
+  sim.tractions = make_boundary_tractions(p, c.boundary_stress, c.boundary_band, sim.walls.thickness);
   sim.initialise();
 
   TimeStepEstimate est = sim.critical_timestep();
@@ -133,8 +191,6 @@ SetupReport build_simulation(const CaseConfig& case_in, Simulation& sim, const A
     rep.dt = c.time.safety * est.dt_crit;
   }
   sim.integrator.dt = rep.dt;
-  for (auto& w : sim.walls.wall)
-    if (w.mode == WallMode::servo && w.max_speed <= 0) w.max_speed = 1e-3 * std::sqrt(mat.modulus / mat.density);
   return rep;
 }
 

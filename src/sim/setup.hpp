@@ -17,6 +17,7 @@ struct SetupReport {
   bool dt_above_estimate = false;
   std::size_t bonds_formed = 0;
   std::size_t bonds_cut = 0;  // removed by after_bonds (fractures)
+  std::int64_t consolidation_steps = 0;
   std::vector<std::string> warnings;
 };
 
@@ -29,6 +30,12 @@ std::size_t form_bonds(Simulation& sim, const BondConfig& bc, double contact_mod
 // coupled set-up cuts the bonds that natural fractures cross here).
 // Returns the number of bonds it removed.
 using AfterBonds = std::function<std::size_t(Simulation&)>;
+
+// Before bonds form, unbonded particles are brought to equilibrium under the
+// servo walls' stresses (Potyondy & Cundall's genesis: the bonds are installed
+// in the confined state, so the boundary stress is carried by contacts and no
+// bond is loaded by the walls' first touch). Returns the steps it took.
+std::int64_t consolidate(const ConsolidationConfig& cc, Simulation& sim, SetupReport& rep);
 
 // The whole set-up. Throws InputError for what cannot be (naming the key).
 SetupReport build_simulation(const CaseConfig& c, Simulation& sim, const AfterBonds& after_bonds = {});

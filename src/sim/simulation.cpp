@@ -2,6 +2,7 @@
 
 #include "core/parallel.hpp"
 #include <cmath>
+#include <cstdio>
 
 #include "core/error.hpp"
 
@@ -53,6 +54,7 @@ void Simulation::interaction_forces(double dt, PhaseClock& clk) {
     walls.update_areas(particles);
     walls.apply(particles);
   }
+  tractions.apply(particles);
   clk.tick(ph_walls);
 }
 
@@ -103,6 +105,79 @@ void Simulation::step() {
                               : "non-finite position or velocity (NaN); the time step is likely unstable "
                                 "for the stiffness, or an input is not finite");
   }
+}
+
+double Simulation::elastic_energy() const {
+  double e = 0;
+  for (std::size_t k = 0; k < contacts.size(); ++k) {
+    const auto& law = contacts.law[k];
+    if (contacts.fn[k] > 0 && law.kn > 0) e += contacts.fn[k] * contacts.fn[k] / (2 * law.kn);
+    if (law.ks > 0) e += norm2(contacts.fs[k]) / (2 * law.ks);
+  }
+  for (std::size_t k = 0; k < bonds.size(); ++k) {
+    if (bonds.status[k] != BondStatus::intact) continue;
+    const BondState& b = bonds.state[k];
+    const BondSection& sec = bonds.section[k];
+    if (bonds.kn[k] > 0 && sec.A > 0) e += b.fn * b.fn / (2 * bonds.kn[k] * sec.A);
+    if (bonds.ks[k] > 0 && sec.A > 0) e += norm2(b.fs) / (2 * bonds.ks[k] * sec.A);
+    if (bonds.kn[k] > 0 && sec.I > 0) e += norm2(b.ms) / (2 * bonds.kn[k] * sec.I);
+    if (bonds.ks[k] > 0 && sec.J > 0) e += b.mn * b.mn / (2 * bonds.ks[k] * sec.J);
+  }
+  for (const auto& w : walls.wall)
+    if (w.stiffness > 0) e += w.force * w.force / (2 * w.stiffness);
+  return e;
+}
+
+void EnergyMonitor::start(const Simulation& sim) {
+  initial = sim.particles.kinetic_energy() + sim.elastic_energy();
+  work = 0;
+  prepare(sim);
+}
+
+void EnergyMonitor::prepare(const Simulation& sim) {
+  const auto& p = sim.particles;
+  const double dt = sim.integrator.dt;
+  floor_ = 0;
+  held_.clear();
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (dt > 0) floor_ += 0.5e-12 * p.mass[i] * (p.radius[i] / dt) * (p.radius[i] / dt);
+    if (p.fixed[i] != fix_none) held_.push_back(static_cast<std::uint32_t>(i));
+  }
+  body_loads_ = sim.integrator.gravity != Vec3{} || sim.hook != nullptr;
+}
+
+void EnergyMonitor::after_step(const Simulation& sim) {
+  const auto& p = sim.particles;
+  double power = 0;
+  for (const auto& w : sim.walls.wall) power += std::abs(w.force * w.velocity);
+  if (body_loads_) {
+    const Vec3 g = sim.integrator.gravity;
+    for (std::size_t i = 0; i < p.size(); ++i) power += std::abs(dot(g * p.mass[i] + p.f_ext[i], p.v[i]));
+  }
+  // A held particle keeps its velocity whatever the forces on it: it acts as a moving boundary.
+  for (auto i : held_) power += std::abs(dot(p.f[i], p.v[i])) + std::abs(dot(p.m[i], p.w[i]));
+  work += power * sim.integrator.dt;
+  if (check_every <= 0 || sim.step_count % check_every != 0) return;
+  const double bound = factor * (initial + work) + floor_;
+  const double ke = p.kinetic_energy();
+  if (ke <= bound) return;
+  std::size_t worst = 0;
+  double emax = -1;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    double e = 0.5 * p.mass[i] * norm2(p.v[i]) + 0.5 * p.inertia[i] * norm2(p.w[i]);
+    if (e > emax) {
+      emax = e;
+      worst = i;
+    }
+  }
+  char buf[512];
+  std::snprintf(buf, sizeof buf,
+                "the kinetic energy %.6g exceeds %g times the energy put in (initial %.6g + work of the loads %.6g): "
+                "the motion grows by itself, a numerical instability (this particle has the largest kinetic "
+                "energy, %.6g); the time step dt = %.6g (critical estimate now %.6g) is likely too large for the "
+                "stiffness (reduce time.dt or time.safety, or check the moduli)",
+                ke, factor, initial, work, emax, sim.integrator.dt, sim.critical_timestep().dt_crit);
+  throw PhysicsError(sim.step_count, p.size() ? p.id[worst] : -1, buf);
 }
 
 void Simulation::run(std::int64_t steps) {

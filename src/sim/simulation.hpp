@@ -10,8 +10,10 @@
 #include <chrono>
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "bond/bond_forces.hpp"
+#include "boundary/tractions.hpp"
 #include "boundary/walls.hpp"
 #include "contact/contacts.hpp"
 #include "integrate/timestep.hpp"
@@ -61,6 +63,7 @@ class Simulation {
   Bonds bonds;
   Contacts contacts;
   Walls walls;
+  BoundaryTractions tractions;
   ContactParams contact_params;
   IntegratorParams integrator;
   NeighborSearch neighbors{0.1};
@@ -84,10 +87,48 @@ class Simulation {
   void run(std::int64_t steps);
   // Removes all interactions' stale results (after a change of bonds).
   void refresh_bond_lists() { bond_forces.resize(bonds, particles); }
+  // Elastic energy held by the contacts, intact bonds and walls of the
+  // current state (from their forces: F^2/2K per spring).
+  double elastic_energy() const;
 
  private:
   void gather();
   void interaction_forces(double dt, PhaseClock& clk);
+};
+
+// Blow-up detection from the energy balance. Local damping, friction and
+// bond breaks only take energy out, so the kinetic energy can never exceed
+// the energy held at the start (kinetic + elastic) plus the work the loads
+// did since: walls (|F v| each), gravity and fluid forces (|f . v| per
+// particle) and particles held at a set velocity. An unstable integration
+// creates energy from nothing and grows exponentially; it is stopped once
+//   KE > factor x (initial + work) + floor,
+// floor = 1e-12 x sum m (R/dt)^2 / 2 (motion of 1e-6 radius per step), which
+// keeps a run at rest from tripping on round-off. `work` sums absolute
+// powers, an upper bound of the energy put in, and `factor` leaves room for
+// the integrator's own energy error on a stable run. Cost: O(walls) per step, one
+// pass over the particles per step when gravity or a coupling acts, and the
+// kinetic energy every check_every steps (default: every step).
+struct EnergyMonitor {
+  double factor = 10;
+  std::int64_t check_every = 1;
+  // State (kept in checkpoints):
+  double initial = 0;  // kinetic + elastic energy at the start of the run
+  double work = 0;     // upper bound of the work done by the loads since
+
+  // At the start of a run (after initialise()): the initial energy.
+  void start(const Simulation& sim);
+  // Per-run data that follows from the state (after start or a restore).
+  void prepare(const Simulation& sim);
+  // After each step: adds the work of this step; every check_every steps
+  // compares the kinetic energy and throws PhysicsError naming the step,
+  // the particle with the largest kinetic energy and the likely cause.
+  void after_step(const Simulation& sim);
+
+ private:
+  double floor_ = 0;
+  bool body_loads_ = false;
+  std::vector<std::uint32_t> held_;  // particles with fixed degrees of freedom
 };
 
 }  // namespace hfdem
