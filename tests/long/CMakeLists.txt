@@ -1,0 +1,4 @@
+# Long validation runs (label `long`): `make test-long` or `ctest --preset long`.
+hfdem_test(test_paper_case long hfdem_lib test_paper_case.cpp)
+add_dependencies(test_paper_case hfdem)
+set_tests_properties(${test_paper_case_TESTS} PROPERTIES TIMEOUT 3600)

@@ -1,0 +1,37 @@
+// The paper's full coupled case (cases/deng2011.yaml, 10,044 particles to
+// t = 600): the qualitative results the paper reports must hold.
+#include <gtest/gtest.h>
+
+#include <sys/wait.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+namespace fs = std::filesystem;
+
+TEST(PaperCase, ApertureAndPermeabilityRiseAndFailureIsMostlyShear) {
+  const fs::path out = fs::path(HFDEM_BINARY_DIR) / "test_long_deng2011";
+  const std::string cmd = std::string(HFDEM_BINARY_DIR) + "/hfdem run " + HFDEM_SOURCE_DIR +
+                          "/cases/deng2011.yaml --quiet --force --out " + out.string();
+  int st = std::system(cmd.c_str());
+  ASSERT_TRUE(WIFEXITED(st) && WEXITSTATUS(st) == 0) << cmd;
+  std::ifstream f(out / "summary.json");
+  std::stringstream ss;
+  ss << f.rdbuf();
+  auto j = nlohmann::json::parse(ss.str());
+  const auto& fin = j["final"];
+  // Table 1 of the paper: aperture 1.0 -> 1.15, permeability 1.0 -> 1.61.
+  // Both must rise, permeability faster (k ~ e^2 at the nodes).
+  EXPECT_GT(fin["mean_aperture_ratio"].get<double>(), 1.05);
+  EXPECT_GT(fin["permeability_ratio"].get<double>(), fin["mean_aperture_ratio"].get<double>());
+  // "hydraulic fracturing is dominated by shear-induced failure"
+  EXPECT_GT(fin["bonds_broken_shear"].get<double>(), 2 * fin["bonds_broken_tension"].get<double>());
+  // The steady solve conserves mass at every step.
+  EXPECT_LT(j["flow"]["worst_mass_balance_relative"].get<double>(), 1e-10);
+  EXPECT_NEAR(j["time"].get<double>(), 600.0, 0.5);
+  for (const char* m : {"heads_first_step.csv", "heads_final.csv", "displacement_x_t300.csv", "displacement_y_t300.csv",
+                        "bonds_t300.csv", "bonds_t600.csv"})
+    EXPECT_TRUE(fs::exists(out / "maps" / m)) << m;
+}
