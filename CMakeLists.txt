@@ -44,3 +44,9 @@ add_subdirectory(bench)
 
 enable_testing()
 add_subdirectory(tests)
+
+# libFuzzer targets (opt-in, clang only): the `fuzz` preset, `make fuzz`.
+option(HFDEM_FUZZ "Build the libFuzzer targets in fuzz/ (needs clang and HFDEM_SANITIZE)" OFF)
+if(HFDEM_FUZZ)
+  add_subdirectory(fuzz)
+endif()

@@ -127,6 +127,20 @@ def analyse(run, well):
         hist[min(11, int(ang // 15))] += len(g)
     out["cluster_hist"] = hist.tolist()
     out["clusters"] = len([g for g in cl if len(g) >= 8])
+    # Direction of the damage bands seen from the well at t = 300 (Fig. 9):
+    # polar angle of the broken bonds 10-45 d from the well, folded to
+    # [0, 180), 10-degree bins. A band through the well at angle a fills
+    # the bin of a.
+    path = os.path.join(run, "maps", "bonds_t300.csv")
+    if os.path.exists(path):
+        m = np.loadtxt(path, delimiter=",", skiprows=1)
+        b = m[m[:, 2] > 0]
+        dx, dy = b[:, 0] - well[0], b[:, 1] - well[1]
+        r = np.hypot(dx, dy)
+        sel = (r > 10) & (r < 45)
+        ang = np.degrees(np.arctan2(dy[sel], dx[sel])) % 180.0
+        out["band_hist_t300"] = np.histogram(ang, bins=18, range=(0, 180))[0].tolist()
+        out["broken_t300"] = int(len(b))
     return out
 
 
@@ -138,6 +152,7 @@ def main():
     ap.add_argument("--tag", default="reference")
     ap.add_argument("--out", default=os.path.join(ROOT, "runs", "reproduce"))
     ap.add_argument("--threads", default="2")
+    ap.add_argument("--reuse", action="store_true", help="analyse existing runs of the same tag instead of rerunning")
     args = ap.parse_args()
     base = yaml.safe_load(open(args.case))
     for kv in args.set:
@@ -153,11 +168,12 @@ def main():
         case = run + ".yaml"
         with open(case, "w") as f:
             yaml.safe_dump(doc, f, sort_keys=False)
-        subprocess.run([EXE, "run", case, "--out", run, "--force", "--quiet", "--threads", args.threads], check=True)
+        if not (args.reuse and os.path.exists(os.path.join(run, "summary.json"))):
+            subprocess.run([EXE, "run", case, "--out", run, "--force", "--quiet", "--threads", args.threads], check=True)
         r = analyse(run, well)
         r["seed"] = seed
         results.append(r)
-        print(json.dumps({k: v for k, v in r.items() if not k.endswith("hist")}), flush=True)
+        print(json.dumps({k: v for k, v in r.items() if "hist" not in k}), flush=True)
 
     def ms(key):
         v = np.array([r[key] for r in results], dtype=float)
@@ -165,6 +181,8 @@ def main():
 
     crack = np.sum([r["crack_hist"] for r in results], axis=0)
     clus = np.sum([r["cluster_hist"] for r in results], axis=0)
+    band = np.sum([r.get("band_hist_t300", [0] * 18) for r in results], axis=0)
+    band_bins = [f"{10 * k}-{10 * k + 10}" for k in range(18)]
     bins = [f"{15 * k}-{15 * k + 15}" for k in range(12)]
     summary = {
         "tag": args.tag,
@@ -179,6 +197,8 @@ def main():
         "crack_orientation_hist_deg": dict(zip(bins, crack.astype(int).tolist())),
         "cluster_orientation_hist_deg": dict(zip(bins, np.round(clus).astype(int).tolist())),
         "dominant_cluster_orientation_deg": bins[int(np.argmax(clus))],
+        "broken_at_t300": ms("broken_t300") if all("broken_t300" in r for r in results) else "n/a",
+        "band_direction_hist_t300_deg": dict(zip(band_bins, band.astype(int).tolist())),
         "wall_seconds_per_run": ms("wall_s"),
     }
     print(json.dumps(summary, indent=1))

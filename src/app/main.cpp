@@ -1,10 +1,13 @@
 // hfdem: the command line. Exit status: 0 ok, 2 bad input, 3 the run became
-// unphysical (the last good output is kept), 1 anything else.
+// unphysical (the last good output and checkpoints are kept), 130 / 143 a
+// run stopped by SIGINT / SIGTERM (after writing a checkpoint), 1 anything else.
 #include <CLI/CLI.hpp>
 
+#include <csignal>
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
+#include <optional>
 #ifdef _OPENMP
 #include <omp.h>
 #endif
@@ -13,6 +16,7 @@
 #include "bench/bench_dem.hpp"
 #include "flow/bench_flow.hpp"
 #include "core/error.hpp"
+#include "io/checkpoint.hpp"
 #include "io/coupled_case.hpp"
 #include "io/flow_case.hpp"
 #include "io/run_output.hpp"
@@ -49,31 +53,101 @@ int cmd_check(const std::string& path) {
   return 0;
 }
 
-int cmd_run(const std::string& path, const std::string& out, bool force, bool quiet) {
-  // Everything that can be wrong with the input is found before anything is written.
+// SIGINT / SIGTERM during a run: the run loop polls this flag before each
+// step, saves a checkpoint and stops. One-shot (SA_RESETHAND): a second
+// signal terminates at once. SA_RESTART: a write the signal lands in goes on.
+volatile std::sig_atomic_t g_stop_signal = 0;
+void on_stop_signal(int sig) { g_stop_signal = sig; }
+
+class StopSignals {
+ public:
+  StopSignals() {
+    struct sigaction sa {};
+    sa.sa_handler = on_stop_signal;
+    sigemptyset(&sa.sa_mask);
+    sa.sa_flags = SA_RESETHAND | SA_RESTART;
+    sigaction(SIGINT, &sa, &old_int_);
+    sigaction(SIGTERM, &sa, &old_term_);
+  }
+  ~StopSignals() {
+    sigaction(SIGINT, &old_int_, nullptr);
+    sigaction(SIGTERM, &old_term_, nullptr);
+  }
+  StopSignals(const StopSignals&) = delete;
+  StopSignals& operator=(const StopSignals&) = delete;
+
+ private:
+  struct sigaction old_int_ {};
+  struct sigaction old_term_ {};
+};
+
+int cmd_run(const std::string& path, std::string out, bool force, bool quiet, const std::string& restart) {
+  // Everything that can be wrong with the input (the checkpoint included)
+  // is found before anything is written.
   auto built = load_case(path);
   const CaseConfig& c = built->config;
   Simulation& sim = built->sim;
   const SetupReport& rep = built->setup;
-  prepare_output_dir(out, force);
+  HydroCoupling* coupling = built->coupling.get();
+  CaseIdentity id = case_identity(path);
+  std::optional<CheckpointState> ck;
+  std::string previous_dir;
+  if (!restart.empty()) {
+    ck = read_checkpoint(restart, id);
+    check_checkpoint_fits(*ck, c, sim, coupling);
+    previous_dir = checkpoint_run_dir(restart);
+    if (out.empty()) out = previous_dir;
+    std::filesystem::create_directories(std::filesystem::path(out) / "vtk");
+  } else {
+    if (out.empty()) out = "runs/" + std::filesystem::path(path).stem().string();
+    prepare_output_dir(out, force);
+  }
   Console con(quiet);
-  con.open_log(out + "/hfdem.log");
+  con.open_log(out + "/hfdem.log", ck.has_value());
   for (const auto& w : rep.warnings) con.warn("warning: " + w);
   con.say("hfdem " HFDEM_VERSION ": case '" + c.name + "' (" + path + "), " + describe(*built) +
           ", dt = " + std::to_string(rep.dt) + " (" + c.units + " units)");
-  RunWriter writer(out, c, built->coupling.get());
+  RunWriter writer(out, c, coupling);
+  if (ck) {
+    if (ck->hfdem_version != HFDEM_VERSION)
+      con.warn("warning: the checkpoint was written by hfdem " + ck->hfdem_version + ", this is " HFDEM_VERSION
+               ": the continuation may differ from an uninterrupted run");
+    con.say("restarting from " + restart + " at step " + std::to_string(ck->step) + ", t = " +
+            std::to_string(ck->time));
+    writer.resume(ck->output, ck->step, previous_dir);
+    writer.set_restarted_from(restart);
+  }
+  Checkpointer checkpoints(out, c.checkpoint.keep, id, writer, coupling, [&con](const std::string& l) { con.say(l); });
+  if (ck) checkpoints.resume(std::move(*ck));
   ProgressWriter pw(writer, con);
+  RunOptions opt;
+  opt.checkpoints = &checkpoints;
+  opt.stop = &g_stop_signal;
   RunSummary s;
-  try {
-    s = run_case(c, sim, pw);
-  } catch (const PhysicsError& e) {
-    pw.done();
-    con.warn(std::string("error: ") + e.what());
-    con.warn("the outputs up to the last good step are in " + out + "/");
-    return 3;
+  {
+    StopSignals signals;
+    try {
+      s = run_case(c, sim, pw, opt);
+    } catch (const PhysicsError& e) {
+      pw.done();
+      con.warn(std::string("error: ") + e.what());
+      if (checkpoints.latest().empty())
+        con.warn("no checkpoint was written yet; the outputs up to the last good step are in " + out + "/");
+      else
+        con.warn("the last good checkpoint is " + checkpoints.latest() + "; the outputs up to the last good step are in " +
+                 out + "/");
+      return 3;
+    }
   }
   pw.done();
   writer.finish(sim, s, rep);
+  if (s.interrupted) {
+    const int sig = static_cast<int>(g_stop_signal);
+    con.warn(std::string("interrupted by ") + (sig == SIGINT ? "SIGINT" : "SIGTERM") + " at step " +
+             std::to_string(s.steps) + ", t = " + std::to_string(s.time) + "; checkpoint " + checkpoints.latest());
+    con.warn("continue with: hfdem run " + path + " --restart " + checkpoints.latest());
+    return 128 + sig;
+  }
   con.say("stopped at step " + std::to_string(s.steps) + ", t = " + std::to_string(s.time) + ": " + s.stop_reason);
   for (const auto& r : s.results)
     con.say("  " + r.name + " = " + std::to_string(r.value) + " [" +
@@ -106,6 +180,10 @@ int main(int argc, char** argv) {
   run->add_flag("--force", force, "overwrite an existing output folder");
   run->add_flag("--quiet", quiet, "print only warnings and errors");
   run->add_option("--threads", threads, "threads for the parallel loops")->check(CLI::NonNegativeNumber);
+  std::string restart;
+  run->add_option("--restart", restart,
+                  "continue a run from a checkpoint (CHECKPOINT.chk of the same case file); outputs continue in "
+                  "--out, by default the run folder the checkpoint is in");
 
   auto* check = app.add_subcommand("check", "validate a case (keys, units, time-step stability) without running it");
   check->add_option("case", case_path, "case file (YAML)")->required();
@@ -143,8 +221,7 @@ int main(int argc, char** argv) {
   set_threads(threads);
   try {
     if (*run) {
-      if (out_dir.empty()) out_dir = "runs/" + std::filesystem::path(case_path).stem().string();
-      return cmd_run(case_path, out_dir, force, quiet);
+      return cmd_run(case_path, out_dir, force, quiet, restart);
     }
     if (*check) return cmd_check(case_path);
     if (*flow) {

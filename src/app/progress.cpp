@@ -21,6 +21,12 @@ ProgressWriter::ProgressWriter(RunWriter& w, Console& c)
     : writer_(w), console_(c), tty_(isatty(STDOUT_FILENO) != 0),
       start_(std::chrono::steady_clock::now()), last_(start_) {}
 
+void ProgressWriter::begin(const Simulation& s, const std::vector<SeriesColumn>& cols) {
+  writer_.begin(s, cols);
+  first_step_ = s.step_count;
+  start_ = last_ = std::chrono::steady_clock::now();
+}
+
 void ProgressWriter::progress(const Simulation& s, double fraction) {
   if (console_.quiet()) return;
   auto now = std::chrono::steady_clock::now();
@@ -28,8 +34,11 @@ void ProgressWriter::progress(const Simulation& s, double fraction) {
   if (since < (tty_ ? 0.2 : 5.0) && fraction < 1) return;
   last_ = now;
   double el = std::chrono::duration<double>(now - start_).count();
-  double rate = el > 0 ? static_cast<double>(s.step_count) / el : 0;
-  double eta = fraction > 0 ? el * (1 - fraction) / fraction : 0;
+  const double done_steps = static_cast<double>(s.step_count - first_step_);
+  double rate = el > 0 ? done_steps / el : 0;
+  // fraction = step / max_steps: the steps left, at this process's rate.
+  const double left = fraction > 0 ? static_cast<double>(s.step_count) * (1 - fraction) / fraction : 0;
+  double eta = rate > 0 ? left / rate : 0;
   char buf[256];
   if (tty_) {
     int w = 30, fill = static_cast<int>(fraction * w);

@@ -13,7 +13,10 @@ namespace hfdem {
 class Console {
  public:
   Console(bool quiet) : quiet_(quiet) {}
-  void open_log(const std::string& path) { log_.open(path); }
+  // append: a restarted run adds to the log of the run it continues.
+  void open_log(const std::string& path, bool append = false) {
+    log_.open(path, append ? std::ios::app : std::ios::trunc);
+  }
   void say(const std::string& line);   // stdout + log
   void warn(const std::string& line);  // stderr + log
   bool quiet() const { return quiet_; }
@@ -26,7 +29,7 @@ class Console {
 class ProgressWriter : public RunObserver {
  public:
   ProgressWriter(RunWriter& w, Console& c);
-  void begin(const Simulation& s, const std::vector<SeriesColumn>& cols) override { writer_.begin(s, cols); }
+  void begin(const Simulation& s, const std::vector<SeriesColumn>& cols) override;
   void sample(const Simulation& s, const std::vector<double>& row) override { writer_.sample(s, row); }
   void snapshot(const Simulation& s) override { writer_.snapshot(s); }
   void progress(const Simulation& s, double fraction) override;
@@ -40,6 +43,7 @@ class ProgressWriter : public RunObserver {
   bool tty_;
   std::chrono::steady_clock::time_point start_, last_;
   bool drew_ = false;
+  std::int64_t first_step_ = 0;  // a restarted run's rate counts its own steps
 };
 
 }  // namespace hfdem

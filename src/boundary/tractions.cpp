@@ -8,16 +8,9 @@ namespace hfdem {
 BoundaryTractions make_boundary_tractions(const Particles& p, const Vec3& stress, double band, double thickness) {
   BoundaryTractions t;
   if (p.size() == 0) return t;
-  Vec3 lo{1e300, 1e300, 1e300}, hi = -lo;
-  double dmean = 0;
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    for (int d = 0; d < 3; ++d) {
-      lo[d] = std::min(lo[d], p.x[i][d] - p.radius[i]);
-      hi[d] = std::max(hi[d], p.x[i][d] + p.radius[i]);
-    }
-    dmean += 2 * p.radius[i];
-  }
-  dmean /= static_cast<double>(p.size());
+  const ParticleBounds bb = particle_bounds(p);
+  const Vec3 lo = bb.lo, hi = bb.hi;
+  const double dmean = bb.mean_diameter;
   const int ndim = p.dim == Dim::two ? 2 : 3;
   std::map<std::uint32_t, Vec3> acc;  // ordered by index: deterministic
   for (int axis = 0; axis < ndim; ++axis) {

@@ -41,13 +41,8 @@ void Walls::apply(Particles& p) {
 }
 
 void Walls::update_areas(const Particles& p) {
-  Vec3 lo{std::numeric_limits<double>::max(), std::numeric_limits<double>::max(), std::numeric_limits<double>::max()};
-  Vec3 hi = -lo;
-  for (std::size_t i = 0; i < p.size(); ++i)
-    for (int d = 0; d < 3; ++d) {
-      lo[d] = std::min(lo[d], p.x[i][d] - p.radius[i]);
-      hi[d] = std::max(hi[d], p.x[i][d] + p.radius[i]);
-    }
+  const ParticleBounds bb = particle_bounds(p);
+  const Vec3 lo = bb.lo, hi = bb.hi;
   for (auto& w : wall) {
     double area = 1;
     const int ndim = p.dim == Dim::two ? 2 : 3;

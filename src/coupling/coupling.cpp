@@ -3,6 +3,8 @@
 #include "core/parallel.hpp"
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
+#include <string>
 
 #include "core/error.hpp"
 
@@ -49,17 +51,59 @@ void HydroCoupling::solve() {
   worst_balance_ = std::max(worst_balance_, sol_.balance.mass_balance_relative);
 }
 
-void HydroCoupling::rebuild_stencils(const Simulation& sim) {
-  valid_.assign(net_.nodes.size(), 0);
-  for (std::size_t k = 0; k < net_.nodes.size(); ++k) valid_[k] = std::isfinite(sol_.pressure[k]) ? 1 : 0;
+double HydroCoupling::stencil_search_radius() const {
   double radius = cfg_.stencil_radius;
   if (radius <= 0) {
     double len = 0;
     for (const auto& s : net_.segments) len += s.length;
     radius = 1.5 * (net_.segments.empty() ? 1.0 : len / static_cast<double>(net_.segments.size()));
   }
-  stencils_.build(sim.particles.x, node_pos_, valid_, radius);
+  return radius;
+}
+
+void HydroCoupling::rebuild_stencils(const Simulation& sim) {
+  valid_.assign(net_.nodes.size(), 0);
+  for (std::size_t k = 0; k < net_.nodes.size(); ++k) valid_[k] = std::isfinite(sol_.pressure[k]) ? 1 : 0;
+  stencil_points_ = sim.particles.x;
+  stencils_.build(stencil_points_, node_pos_, valid_, stencil_search_radius());
   stencil_builds_at_ = sim.neighbors.builds();
+}
+
+HydroCoupling::State HydroCoupling::state() const {
+  State s;
+  s.aperture.reserve(net_.nodes.size());
+  for (const auto& n : net_.nodes) s.aperture.push_back(n.aperture);
+  s.phi = phi_;
+  s.phi0 = phi0_;
+  s.aperture_law = aperture_law_;
+  s.solution = sol_;
+  s.valid = valid_;
+  s.stencil_points = stencil_points_;
+  s.stencil_builds_at = stencil_builds_at_;
+  s.solves = solves_;
+  s.worst_balance = worst_balance_;
+  return s;
+}
+
+void HydroCoupling::restore(const State& s) {
+  const std::size_t n = net_.nodes.size();
+  if (s.aperture.size() != n || s.phi.size() != n || s.phi0.size() != n || s.aperture_law.size() != n ||
+      s.valid.size() != n || s.solution.pressure.size() != n ||
+      s.solution.conductance.size() != net_.segments.size() || s.stencil_points.size() != stencil_points_.size())
+    throw std::invalid_argument("the saved coupling state does not fit this network (" + std::to_string(n) +
+                                " nodes, " + std::to_string(net_.segments.size()) + " segments, " +
+                                std::to_string(stencil_points_.size()) + " particles)");
+  for (std::size_t k = 0; k < n; ++k) net_.nodes[k].aperture = s.aperture[k];
+  phi_ = s.phi;
+  phi0_ = s.phi0;
+  aperture_law_ = s.aperture_law;
+  sol_ = s.solution;
+  valid_ = s.valid;
+  stencil_points_ = s.stencil_points;
+  stencils_.build(stencil_points_, node_pos_, valid_, stencil_search_radius());
+  stencil_builds_at_ = s.stencil_builds_at;
+  solves_ = s.solves;
+  worst_balance_ = s.worst_balance;
 }
 
 void HydroCoupling::apply_fluid_forces(Simulation& sim) {

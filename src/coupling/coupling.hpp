@@ -52,10 +52,33 @@ class HydroCoupling : public StepHook {
   Vec3 pressure_gradient(std::size_t i) const { return stencils_.gradient(i, sol_.pressure); }
   bool has_pressure(std::size_t i) const { return stencils_.has(i); }
 
+  // Everything the next steps depend on besides the Simulation (for
+  // checkpoints): node apertures, porosities, the aperture laws, the last
+  // solution (the warm start and the series' flow columns), the stencils'
+  // build state and the counters. The network's topology, the boundary and
+  // the solver settings come from the case.
+  struct State {
+    std::vector<double> aperture;             // current aperture per node
+    std::vector<double> phi, phi0;            // porosity per node, now and at the start
+    std::vector<PorosityAperture> aperture_law;
+    FlowSolution solution;
+    std::vector<std::uint8_t> valid;          // nodes with a pressure at the last stencil build
+    std::vector<Vec3> stencil_points;         // particle positions at the last stencil build
+    std::int64_t stencil_builds_at = -1;      // neighbour builds at the last stencil build
+    std::int64_t solves = 0;
+    double worst_balance = 0;
+  };
+  State state() const;
+  // After start() on the same case: overwrites the state and rebuilds the
+  // stencils from the saved positions (the same coefficients, bit for bit).
+  // Throws std::invalid_argument when the sizes do not fit this network.
+  void restore(const State& s);
+
  private:
   void update_apertures(const Simulation& sim);
   void solve();
   void rebuild_stencils(const Simulation& sim);
+  double stencil_search_radius() const;
   void apply_fluid_forces(Simulation& sim);
 
   FlowNetwork net_;
@@ -72,6 +95,7 @@ class HydroCoupling : public StepHook {
   PressureStencils stencils_;
   std::vector<std::uint8_t> valid_;
   std::vector<Vec3> node_pos_;
+  std::vector<Vec3> stencil_points_;  // particle positions at the last stencil build
   std::int64_t stencil_builds_at_ = -1;
   std::int64_t solves_ = 0;
   double worst_balance_ = 0;

@@ -35,7 +35,8 @@ void residual(const Eigen::SparseMatrix<double>& a, const Eigen::VectorXd& b, co
 }  // namespace
 
 void EigenFlowSolverBase::check_inputs(const FlowNetwork& net, const FlowBoundary& bc,
-                                       std::span<const double> conductance) const {
+                                       std::span<const double> conductance,
+                                       std::span<const double> diagonal) const {
   const std::size_t n = net.nodes.size();
   if (bc.pressure.size() != n || bc.source.size() != n)
     throw std::invalid_argument("flow solve: the boundary conditions are sized for " +
@@ -47,6 +48,13 @@ void EigenFlowSolverBase::check_inputs(const FlowNetwork& net, const FlowBoundar
     if (!(conductance[s] >= 0) || !std::isfinite(conductance[s]))
       throw std::domain_error("flow solve: segment " + std::to_string(s) + " has conductance " +
                               std::to_string(conductance[s]) + " (must be finite and >= 0)");
+  if (!diagonal.empty() && diagonal.size() != n)
+    throw std::invalid_argument("flow solve: " + std::to_string(diagonal.size()) + " diagonal values for " +
+                                std::to_string(n) + " nodes");
+  for (std::size_t i = 0; i < diagonal.size(); ++i)
+    if (!(diagonal[i] >= 0) || !std::isfinite(diagonal[i]))
+      throw std::domain_error("flow solve: node " + std::to_string(i) + " has diagonal " +
+                              std::to_string(diagonal[i]) + " (must be finite and >= 0)");
   for (std::size_t i = 0; i < n; ++i) {
     if (bc.is_fixed(i) && !std::isfinite(bc.pressure[i]))
       throw std::domain_error("flow solve: node " + std::to_string(i) + " has a non-finite fixed pressure");
@@ -56,11 +64,13 @@ void EigenFlowSolverBase::check_inputs(const FlowNetwork& net, const FlowBoundar
 }
 
 // Components over the segments that conduct (C > 0); unknowns are the free
-// nodes of components that hold a fixed-pressure node. The others are
-// isolated: with only flux conditions their pressure is undetermined (the
-// matrix block would be singular), so they are left out and reported.
+// nodes of components that hold a fixed-pressure node or a node with a
+// positive diagonal (storage). The others are isolated: with only flux
+// conditions their pressure is undetermined (the matrix block would be
+// singular), so they are left out and reported.
 void EigenFlowSolverBase::classify(const FlowNetwork& net, const FlowBoundary& bc,
-                                   std::span<const double> conductance, SolveReport& rep) {
+                                   std::span<const double> conductance, std::span<const double> diagonal,
+                                   SolveReport& rep) {
   const std::size_t n = net.nodes.size();
   parent_.resize(n);
   std::iota(parent_.begin(), parent_.end(), 0);
@@ -75,7 +85,7 @@ void EigenFlowSolverBase::classify(const FlowNetwork& net, const FlowBoundary& b
   }
   root_fixed_.assign(n, 0);
   for (std::size_t i = 0; i < n; ++i)
-    if (bc.is_fixed(i)) root_fixed_[find(static_cast<int>(i))] = 1;
+    if (bc.is_fixed(i) || (!diagonal.empty() && diagonal[i] > 0)) root_fixed_[find(static_cast<int>(i))] = 1;
   next_unknown_.resize(n);
   int rows = 0;
   for (std::size_t i = 0; i < n; ++i) {
@@ -125,6 +135,9 @@ void EigenFlowSolverBase::build_pattern(const FlowNetwork& net) {
   a_.resize(rows, rows);
   a_.setFromTriplets(entries.begin(), entries.end());
   a_.makeCompressed();
+  diag_slot_.resize(static_cast<std::size_t>(rows));
+  for (int r = 0; r < rows; ++r) diag_slot_[r] = value_index(a_, r, r);
+  factor_valid_ = false;
   slot_.assign(4 * net.segments.size(), -1);
   for (std::size_t s = 0; s < net.segments.size(); ++s) {
     const int ua = unknown_[net.segments[s].a], ub = unknown_[net.segments[s].b];
@@ -143,14 +156,17 @@ void EigenFlowSolverBase::build_pattern(const FlowNetwork& net) {
 }
 
 // T_ii = sum_s C_s, T_ij = -C_s (eq. 20); q^_i = q_i^s + sum_k C_ik p_k over
-// fixed neighbours k (eq. 21).
+// fixed neighbours k (eq. 21); D_ii added to T_ii.
 void EigenFlowSolverBase::assemble(const FlowNetwork& net, const FlowBoundary& bc,
-                                   std::span<const double> conductance) {
+                                   std::span<const double> conductance, std::span<const double> diagonal) {
   double* v = a_.valuePtr();
   std::fill_n(v, a_.nonZeros(), 0.0);
   b_.setZero();
   for (std::size_t i = 0; i < unknown_.size(); ++i)
-    if (unknown_[i] >= 0) b_[unknown_[i]] += bc.source[i];
+    if (unknown_[i] >= 0) {
+      b_[unknown_[i]] += bc.source[i];
+      if (!diagonal.empty()) v[diag_slot_[unknown_[i]]] += diagonal[i];
+    }
   for (std::size_t s = 0; s < net.segments.size(); ++s) {
     const double c = conductance[s];
     const int* slot = &slot_[4 * s];
@@ -169,11 +185,17 @@ void EigenFlowSolverBase::assemble(const FlowNetwork& net, const FlowBoundary& b
 
 SolveReport EigenFlowSolverBase::solve(const FlowNetwork& net, const FlowBoundary& bc,
                                        std::span<const double> conductance, std::vector<double>& pressure) {
+  return solve_with_diagonal(net, bc, conductance, {}, pressure);
+}
+
+SolveReport EigenFlowSolverBase::solve_with_diagonal(const FlowNetwork& net, const FlowBoundary& bc,
+                                                     std::span<const double> conductance,
+                                                     std::span<const double> diagonal, std::vector<double>& pressure) {
   const auto t_setup = Clock::now();
-  check_inputs(net, bc, conductance);
+  check_inputs(net, bc, conductance, diagonal);
   SolveReport rep;
   rep.solver = name();
-  classify(net, bc, conductance, rep);
+  classify(net, bc, conductance, diagonal, rep);
   if (!same_topology(net)) {
     build_pattern(net);
     if (a_.rows() > 0) analyze(a_);
@@ -182,7 +204,7 @@ SolveReport EigenFlowSolverBase::solve(const FlowNetwork& net, const FlowBoundar
   rep.setup_s = seconds_since(t_setup);
 
   const auto t_assemble = Clock::now();
-  assemble(net, bc, conductance);
+  assemble(net, bc, conductance, diagonal);
   rep.assemble_s = seconds_since(t_assemble);
 
   const std::size_t n = net.nodes.size();
@@ -190,7 +212,14 @@ SolveReport EigenFlowSolverBase::solve(const FlowNetwork& net, const FlowBoundar
   rep.converged = true;
   if (a_.rows() > 0) {
     const auto t_factor = Clock::now();
-    rep.converged = factorize(a_);
+    const double* v = a_.valuePtr();
+    const auto nnz = static_cast<std::size_t>(a_.nonZeros());
+    if (!factor_valid_ || factored_.size() != nnz || !std::equal(v, v + nnz, factored_.begin())) {
+      rep.refactorized = true;
+      factor_valid_ = factorize(a_);
+      if (factor_valid_) factored_.assign(v, v + nnz);
+    }
+    rep.converged = factor_valid_;
     rep.factorize_s = seconds_since(t_factor);
     const auto t_solve = Clock::now();
     for (std::size_t i = 0; i < n; ++i)

@@ -6,7 +6,10 @@
 // between calls and rebuilt only when the network topology, the set of
 // fixed nodes or the set of isolated components changes; a call with new
 // apertures only refills values, refactorises and solves, in preallocated
-// buffers (Eigen's factorisations still allocate their own temporaries).
+// buffers (Eigen's factorisations still allocate their own temporaries). A
+// call whose matrix equals the last factorised one (same conductances and
+// diagonal: a transient run at constant dt, a coupled step with unchanged
+// apertures) reuses that factorisation and only solves.
 #include <Eigen/IterativeLinearSolvers>
 #include <Eigen/SparseCholesky>
 #include <Eigen/SparseCore>
@@ -19,6 +22,9 @@ class EigenFlowSolverBase : public FlowSolver {
  public:
   SolveReport solve(const FlowNetwork& net, const FlowBoundary& bc, std::span<const double> conductance,
                     std::vector<double>& pressure) final;
+  SolveReport solve_with_diagonal(const FlowNetwork& net, const FlowBoundary& bc,
+                                  std::span<const double> conductance, std::span<const double> diagonal,
+                                  std::vector<double>& pressure) final;
 
   // The last assembled system (rows = unknowns), for inspection and tests.
   const Eigen::SparseMatrix<double>& matrix() const { return a_; }
@@ -33,18 +39,23 @@ class EigenFlowSolverBase : public FlowSolver {
   virtual bool solve_system(const Eigen::VectorXd& b, Eigen::VectorXd& x, int& iterations) = 0;
 
  private:
-  void check_inputs(const FlowNetwork& net, const FlowBoundary& bc, std::span<const double> conductance) const;
+  void check_inputs(const FlowNetwork& net, const FlowBoundary& bc, std::span<const double> conductance,
+                    std::span<const double> diagonal) const;
   void classify(const FlowNetwork& net, const FlowBoundary& bc, std::span<const double> conductance,
-                SolveReport& report);
+                std::span<const double> diagonal, SolveReport& report);
   bool same_topology(const FlowNetwork& net) const;
   void build_pattern(const FlowNetwork& net);
-  void assemble(const FlowNetwork& net, const FlowBoundary& bc, std::span<const double> conductance);
+  void assemble(const FlowNetwork& net, const FlowBoundary& bc, std::span<const double> conductance,
+                std::span<const double> diagonal);
 
   // Scratch and cached state (sized once per topology).
   std::vector<int> parent_, root_fixed_, next_unknown_;
   std::vector<int> unknown_;                  // node -> row, for the current pattern
   std::vector<std::pair<int, int>> seg_ends_; // segment ends of the current pattern
   std::vector<int> slot_;                     // 4 per segment: value index of (a,a), (b,b), (a,b), (b,a) or -1
+  std::vector<int> diag_slot_;                // value index of (r,r) per row
+  std::vector<double> factored_;              // matrix values of the last successful factorisation
+  bool factor_valid_ = false;
   Eigen::SparseMatrix<double> a_;
   Eigen::VectorXd b_, x_, r_;
   bool have_pattern_ = false;

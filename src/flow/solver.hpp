@@ -8,6 +8,7 @@
 // the Eigen one without touching the callers.
 #include <memory>
 #include <span>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -29,6 +30,10 @@ struct SolveReport {
   int iterations = 0;            // 0 for a direct solve
   double residual = 0.0;         // ||q^ - T p|| / ||q^|| over the unknowns
   bool pattern_rebuilt = false;  // the sparsity pattern (and symbolic factorisation) was rebuilt
+  // The numeric factorisation was recomputed; false when the matrix equals the
+  // one factorised last (same pattern, conductances and diagonal) and that
+  // factorisation was reused.
+  bool refactorized = false;
   double setup_s = 0, assemble_s = 0, factorize_s = 0, solve_s = 0;  // wall-clock seconds
 };
 
@@ -42,6 +47,21 @@ class FlowSolver {
   // fixed nodes, the solution at free nodes, NaN in isolated components.
   virtual SolveReport solve(const FlowNetwork& net, const FlowBoundary& bc, std::span<const double> conductance,
                             std::vector<double>& pressure) = 0;
+  // The same system with a diagonal term: (D + T) p = q^, D_ii = diagonal[i]
+  // at the free nodes (the storage term S_i/dt of a transient step; see
+  // flow/transient.hpp). `diagonal`: one value >= 0 per node, or empty for
+  // none. A component without a fixed-pressure node is solved when one of its
+  // nodes has a positive diagonal (its block is then positive definite); it is
+  // isolated only otherwise. This default serves backends without the term:
+  // it solves the plain system when the diagonal is empty or all zero and
+  // throws std::logic_error otherwise.
+  virtual SolveReport solve_with_diagonal(const FlowNetwork& net, const FlowBoundary& bc,
+                                          std::span<const double> conductance, std::span<const double> diagonal,
+                                          std::vector<double>& pressure) {
+    for (double d : diagonal)
+      if (d != 0) throw std::logic_error("flow solver " + name() + " does not support a diagonal (storage) term");
+    return solve(net, bc, conductance, pressure);
+  }
 };
 
 struct CgOptions {

@@ -2,10 +2,26 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <numbers>
+#include <string>
+#include <utility>
 
 namespace hfdem {
 
 namespace {
+
+// The most particles a packing may hold: a built particle takes about
+// 1.5 kB (with its bonds and neighbour lists), so this is some 15 GB. A
+// larger request is refused at load time rather than by std::bad_alloc or
+// the out-of-memory killer while `hfdem check` builds it.
+constexpr double kMaxParticles = 1e7;
+
+std::string count_text(double n) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.3g", n);
+  return buf;
+}
 
 Bounds parse_bounds(const CaseNode& n, const std::string& key, Bounds fallback) {
   if (!n.has(key)) return fallback;
@@ -30,13 +46,28 @@ void parse_particles(const CaseNode& n, CaseConfig& c) {
     if (c.dim == Dim::three) n.require_positive("size", pk.size.z);
     pk.solid_fraction = n.number_or("solid_fraction", c.dim == Dim::two ? 0.84 : 0.6);
     n.require_range("solid_fraction", pk.solid_fraction, 0.05, c.dim == Dim::two ? 0.88 : 0.64);
+    // The count random_dense will place (particles/packing.cpp).
+    const double rmean = 0.5 * pk.radius * (pk.radius_factor[0] + pk.radius_factor[1]);
+    const bool two = c.dim == Dim::two;
+    const double vol = pk.size.x * pk.size.y * (two ? 1.0 : pk.size.z);
+    const double vp = two ? std::numbers::pi * rmean * rmean : 4.0 / 3.0 * std::numbers::pi * rmean * rmean * rmean;
+    const double count = std::ceil(pk.solid_fraction * vol / vp);
+    if (!(count <= kMaxParticles))
+      n.fail_key("size", "this size and radius give about " + count_text(count) + " particles; the limit is " +
+                             count_text(kMaxParticles));
   } else {
-    pk.nx = static_cast<int>(n.integer("nx"));
-    pk.ny = static_cast<int>(n.integer("ny"));
-    pk.nz = static_cast<int>(n.integer_or("nz", 1));
-    for (auto [k, v] : {std::pair{"nx", pk.nx}, {"ny", pk.ny}, {"nz", pk.nz}})
+    // Range-check before narrowing to int: 2^32 + 6 must not pass as 6.
+    const std::pair<const char*, long long> counts[] = {
+        {"nx", n.integer("nx")}, {"ny", n.integer("ny")}, {"nz", n.integer_or("nz", 1)}};
+    for (const auto& [k, v] : counts)
       if (v < 1 || v > 100000) n.fail_key(k, "must be an integer in [1, 100000]");
+    pk.nx = static_cast<int>(counts[0].second);
+    pk.ny = static_cast<int>(counts[1].second);
+    pk.nz = static_cast<int>(counts[2].second);
     if (c.dim == Dim::two && pk.nz != 1) n.fail_key("nz", "a 2-D case has nz = 1");
+    const double count = double(pk.nx) * double(pk.ny) * double(pk.nz);
+    if (count > kMaxParticles)
+      n.fail("nx x ny x nz = " + count_text(count) + " particles; the limit is " + count_text(kMaxParticles));
   }
   pk.shape = n.choice_or("shape", {"box", "disc"}, "box");
   if (pk.shape == "disc") {

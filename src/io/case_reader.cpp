@@ -21,6 +21,16 @@ SourceMark mark_of(const std::string& file, const YAML::Node& n) {
   return m;
 }
 
+// A map key as text. YAML allows any node as a key (`[a, b]: 1`, `~: 1`);
+// yaml-cpp would throw a bare YAML::BadConversion, so name the key's place.
+std::string key_text(const std::string& file, const YAML::Node& key, const std::string& map_path) {
+  if (!key.IsScalar())
+    throw InputError(map_path, mark_of(file, key),
+                     key.IsNull() ? "a key is empty (~ or null); expected a key name"
+                                  : "a key is a list or a mapping; expected a key name");
+  return key.Scalar();
+}
+
 std::shared_ptr<CaseDocument::State> parse(const std::string& text, const std::string& name) {
   auto s = std::make_shared<CaseDocument::State>();
   s->file = name;
@@ -73,7 +83,7 @@ void CaseDocument::reject_unknown_keys() const {
       auto q = state_->queried.find(path);
       if (q == state_->queried.end()) return;  // a free-form map nobody inspected key by key
       for (auto it = n.begin(); it != n.end(); ++it) {
-        std::string k = it->first.as<std::string>();
+        std::string k = key_text(state_->file, it->first, path);
         std::string kp = path.empty() ? k : path + "." + k;
         if (!q->second.count(k)) {
           std::string best;
@@ -168,7 +178,7 @@ std::vector<std::string> CaseNode::keys() const {
   if (!node_.IsMap()) fail("expected a mapping (key: value pairs) here");
   std::vector<std::string> out;
   for (auto it = node_.begin(); it != node_.end(); ++it) {
-    out.push_back(it->first.as<std::string>());
+    out.push_back(key_text(state_->file, it->first, path_));
     state_->queried[path_].insert(out.back());
   }
   return out;
@@ -192,10 +202,16 @@ double CaseNode::scalar_number(const YAML::Node& n, const std::string& path, Dim
   if (!has_unit) return q->value;
   if (q->dimension != d)
     throw InputError(path, m, "wrong dimension: '" + text + "' is " + q->dimension.str() + ", expected " + d.str());
-  if (d == dim::none) return q->value;
+  // A unit's factor can take a finite number out of range ("1 km^400/m^400").
+  auto finite = [&](double v) {
+    if (!std::isfinite(v))
+      throw InputError(path, m, "'" + text + "' is not a finite number in the case's units");
+    return v;
+  };
+  if (d == dim::none) return finite(q->value);
   if (!state_->units.can_convert())
     throw InputError(path, m, "a value with a unit needs reference scales in normalised units (units.reference)");
-  return state_->units.from_si(q->value, d);
+  return finite(state_->units.from_si(q->value, d));
 }
 
 double CaseNode::number(const std::string& key, Dimension d) const {
@@ -311,7 +327,7 @@ UnitSystem parse_units(const CaseNode& root) {
     if (!q) ref->fail_key(key, err);
     if (q->dimension != d && q->dimension != dim::none)
       ref->fail_key(key, "wrong dimension: expected " + d.str());
-    if (!(q->value > 0)) ref->fail_key(key, "must be positive");
+    if (!(q->value > 0) || !std::isfinite(q->value)) ref->fail_key(key, "must be a positive finite number");
     return q->value;
   };
   return UnitSystem::normalised(si_value("length", dim::length), si_value("stress", dim::stress),

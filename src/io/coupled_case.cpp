@@ -71,13 +71,8 @@ std::unique_ptr<BuiltCase> load_case(const std::string& path) {
   if (coupled) {
     cut = [&](Simulation& sim) -> std::size_t {
       const auto& p = sim.particles;
-      DomainBox box{{1e300, 1e300, 0}, {-1e300, -1e300, 0}};
-      for (std::size_t i = 0; i < p.size(); ++i) {
-        box.lo.x = std::min(box.lo.x, p.x[i].x - p.radius[i]);
-        box.lo.y = std::min(box.lo.y, p.x[i].y - p.radius[i]);
-        box.hi.x = std::max(box.hi.x, p.x[i].x + p.radius[i]);
-        box.hi.y = std::max(box.hi.y, p.x[i].y + p.radius[i]);
-      }
+      const ParticleBounds bb = particle_bounds(p);
+      DomainBox box{{bb.lo.x, bb.lo.y, 0}, {bb.hi.x, bb.hi.y, 0}};
       out->flow.domain.box = box;
       out->flow.domain.thickness = sim.walls.thickness;
       out->flow.fractures = parse_fractures(*fractures_node, box, base_dir);

@@ -5,6 +5,7 @@
 #include <fstream>
 #include <iostream>
 
+#include "flow/transient.hpp"
 #include "fractures/generators.hpp"
 #include "io/flow_output.hpp"
 
@@ -14,6 +15,43 @@ namespace {
 
 constexpr Dimension per_area{-2, 0, 0};
 constexpr Dimension per_length{-1, 0, 0};
+constexpr Dimension storage_capacity{4, -1, 2};  // volume / stress (m^3/Pa)
+constexpr const char* kTransientWellKeys[] = {"pressure_limit", "shut_in", "storage"};
+
+// Steps of a transient run (dt grows by `growth` up to max_dt, the last one
+// clipped to the end); stops counting at `limit`.
+double count_steps(const TransientSettings& t, double limit) {
+  double time = 0, dt = t.time_step, n = 0;
+  if (t.time_step_growth == 1.0) return std::ceil(t.end_time / std::min(dt, t.max_time_step) - 1e-9);
+  while (time < t.end_time && n < limit) {
+    time += dt;
+    dt = std::min(dt * t.time_step_growth, t.max_time_step);
+    ++n;
+  }
+  return n;
+}
+
+// The transient keys of flow.wells[i] (pressure_limit, shut_in, storage).
+void parse_transient_wells(const CaseNode& flow, FlowSettings& s) {
+  const auto wells = flow.optional_child("wells");
+  if (!wells) return;
+  const auto items = wells->items();
+  for (std::size_t k = 0; k < items.size() && k < s.wells.size(); ++k) {
+    const CaseNode& w = items[k];
+    WellSpec& well = s.wells[k];
+    if (w.has("pressure_limit")) {
+      if (well.control != WellControl::rate)
+        w.fail_key("pressure_limit", "only a rate well has a pressure limit (a pressure well holds its pressure)");
+      well.pressure_limit = w.number("pressure_limit", dim::stress);
+      if (!std::isfinite(well.pressure_limit)) w.fail_key("pressure_limit", "must be a finite pressure");
+    }
+    well.shut_in = w.number_or("shut_in", well.shut_in, dim::time);
+    if (w.has("shut_in")) w.require_nonnegative("shut_in", well.shut_in);
+    well.storage = w.number_or("storage", 0.0, storage_capacity);
+    w.require_nonnegative("storage", well.storage);
+    if (!std::isfinite(well.storage)) w.fail_key("storage", "must be finite");
+  }
+}
 
 Vec3 point_of(const std::vector<double>& v) { return {v[0], v[1], v.size() == 3 ? v[2] : 0.0}; }
 
@@ -301,6 +339,36 @@ FlowSettings parse_flow(CaseNode flow, const FluidProperties& fluid) {
   return s;
 }
 
+TransientSettings parse_transient(CaseNode t) {
+  TransientSettings s;
+  s.key_path = t.path();
+  s.mark = t.mark();
+  s.compressibility = t.number("compressibility", dim::compressibility);
+  t.require_positive("compressibility", s.compressibility);
+  s.end_time = t.number("end_time", dim::time);
+  t.require_positive("end_time", s.end_time);
+  s.time_step = t.number("time_step", dim::time);
+  t.require_positive("time_step", s.time_step);
+  s.time_step_growth = t.number_or("time_step_growth", 1.0);
+  t.require_range("time_step_growth", s.time_step_growth, 1.0, 10.0);
+  s.max_time_step = t.number_or("max_time_step", s.max_time_step, dim::time);
+  if (t.has("max_time_step")) {
+    t.require_positive("max_time_step", s.max_time_step);
+    if (s.max_time_step < s.time_step) t.fail_key("max_time_step", "must be at least time_step");
+  }
+  s.scheme = t.choice_or("scheme", {"backward_euler", "crank_nicolson"}, "backward_euler");
+  s.theta = s.scheme == "backward_euler" ? 1.0 : 0.5;
+  s.initial_pressure = t.number_or("initial_pressure", 0.0, dim::stress);
+  if (!std::isfinite(s.initial_pressure)) t.fail_key("initial_pressure", "must be finite");
+  s.output_every = t.integer_or("output_every", 1);
+  if (s.output_every < 1) t.fail_key("output_every", "must be an integer >= 1");
+  constexpr double kMaxSteps = 1e7;
+  if (count_steps(s, kMaxSteps + 1) > kMaxSteps)
+    t.fail_key("time_step", "end_time / time_step gives more than 1e7 steps; use a larger time_step or "
+                            "time_step_growth");
+  return s;
+}
+
 FlowCaseConfig parse_flow_case(CaseNode root) {
   FlowCaseConfig c;
   c.case_file = root.mark().file;
@@ -317,6 +385,17 @@ FlowCaseConfig parse_flow_case(CaseNode root) {
   } else {
     c.flow = default_flow_settings();
     c.flow.mark = root.mark();
+  }
+  // Transient keys are read only with a transient section (the steady solve,
+  // and coupled cases through parse_flow, have no time to give them meaning).
+  if (const auto t = root.optional_child("transient")) {
+    c.transient = parse_transient(*t);
+    if (const auto f = root.optional_child("flow")) parse_transient_wells(*f, c.flow);
+  } else if (const auto f = root.optional_child("flow")) {
+    if (const auto wells = f->optional_child("wells"))
+      for (const CaseNode& w : wells->items())
+        for (const char* key : kTransientWellKeys)
+          if (w.has(key)) w.fail_key(key, "needs a 'transient' section (steady flow has no time or storage)");
   }
   return c;
 }
@@ -343,6 +422,24 @@ FlowProblem setup_flow_problem(const FlowCaseConfig& c) {
   }
   p.boundary = FlowBoundary(p.network.nodes.size());
   for (const SideCondition& s : c.flow.sides) fix_sides(p.boundary, p.network, s.side, s.pressure);
+  if (c.transient) {
+    // TransientFlow runs the wells at free nodes, one well per node.
+    std::vector<int> used(p.network.nodes.size(), -1);
+    for (std::size_t k = 0; k < c.flow.wells.size(); ++k) {
+      const WellSpec& w = c.flow.wells[k];
+      const int node = p.well_nodes[k];
+      if (p.boundary.is_fixed(node))
+        throw InputError(w.key_path, w.mark,
+                         "the well attaches to node " + std::to_string(node) +
+                             ", which lies on a fixed-pressure side; in a transient run a well needs a free node "
+                             "(move it, or attach: segment)");
+      if (used[node] >= 0)
+        throw InputError(w.key_path, w.mark,
+                         "the well attaches to node " + std::to_string(node) + ", as does well " +
+                             std::to_string(used[node]) + "; give each well its own node");
+      used[node] = static_cast<int>(k);
+    }
+  }
   for (std::size_t k = 0; k < c.flow.wells.size(); ++k) {
     const WellSpec& w = c.flow.wells[k];
     const int node = p.well_nodes[k];
@@ -356,6 +453,8 @@ FlowProblem setup_flow_problem(const FlowCaseConfig& c) {
       p.boundary.add_source(node, w.value);
     }
   }
+  // With storage every cluster has a unique transient solution.
+  if (c.transient) return p;
   // A rate well needs a fixed pressure somewhere in its cluster, or no steady state exists.
   std::vector<char> cluster_fixed(static_cast<std::size_t>(p.network.cluster_count), 0);
   for (std::size_t i = 0; i < p.network.nodes.size(); ++i)
@@ -373,10 +472,80 @@ FlowProblem setup_flow_problem(const FlowCaseConfig& c) {
   return p;
 }
 
+int run_transient_flow(const FlowCaseConfig& cfg, FlowProblem& problem, const std::string& out_dir,
+                       std::ostream& os) {
+  const TransientSettings& ts = *cfg.transient;
+  const FlowNetwork& net = problem.network;
+  const std::size_t n = net.nodes.size();
+  // The wells are run by TransientFlow: the boundary holds the sides only
+  // (setup_flow_problem has checked that each well has a free node of its own).
+  FlowBoundary sides(n);
+  for (const SideCondition& s : cfg.flow.sides) fix_sides(sides, net, s.side, s.pressure);
+  std::vector<TransientWell> wells;
+  for (std::size_t k = 0; k < cfg.flow.wells.size(); ++k) {
+    const WellSpec& w = cfg.flow.wells[k];
+    TransientWell t;
+    t.node = problem.well_nodes[k];
+    t.control = w.control == WellControl::rate ? TransientWellControl::rate : TransientWellControl::pressure;
+    (w.control == WellControl::rate ? t.rate : t.pressure) = w.value;
+    t.pressure_limit = w.pressure_limit;
+    t.shut_in_time = w.shut_in;
+    t.storage = w.storage;
+    wells.push_back(t);
+  }
+  TransientFlow flow(net, sides, std::move(wells), CubicLaw{cfg.fluid.viscosity, cfg.domain.thickness},
+                     TransientOptions{ts.compressibility, ts.theta}, make_flow_solver(cfg.flow.solver, cfg.flow.cg),
+                     std::vector<double>(n, ts.initial_pressure));
+
+  std::ofstream hist(out_dir + "/well_history.csv");
+  if (!hist) throw std::runtime_error("cannot write " + out_dir + "/well_history.csv");
+  write_well_history_header(hist, flow.wells().size());
+  write_well_history_row(hist, flow, 0.0, 0.0);
+  TransientRunStats stats;
+  double dt = std::min(ts.time_step, ts.max_time_step);
+  double t = 0.0;
+  while (t < ts.end_time) {
+    // End the step at the end time or at a shut-in; an event or the end
+    // within 1e-9 dt of the nominal step end is merged into it.
+    const double slack = 1e-9 * dt;
+    double target = t + dt;
+    const double event = flow.next_event(t + slack);
+    if (event < target - slack) target = event;
+    if (target > ts.end_time - slack) target = ts.end_time;
+    const double step = target - t;
+    const TransientStepReport r = flow.step(step);
+    t = target;
+    ++stats.steps;
+    stats.solves += static_cast<std::size_t>(r.solves);
+    stats.switches += static_cast<std::size_t>(r.switches);
+    stats.min_dt = stats.steps == 1 ? step : std::min(stats.min_dt, step);
+    stats.max_dt = std::max(stats.max_dt, step);
+    const bool last = t >= ts.end_time || !r.solve.converged;
+    if (stats.steps % static_cast<std::size_t>(ts.output_every) == 0 || r.switches > 0 || last)
+      write_well_history_row(hist, flow, step, r.balance_relative);
+    if (!r.solve.converged) {
+      stats.converged = false;
+      stats.stopped_at = t;
+      break;
+    }
+    dt = std::min(dt * ts.time_step_growth, ts.max_time_step);
+  }
+  stats.factorizations = flow.factorizations();
+  hist.close();
+  write_transient_outputs(out_dir, cfg, problem, flow, stats);
+  print_transient_report(os, cfg, problem, flow, stats, out_dir);
+  return stats.converged ? 0 : 1;
+}
+
 int run_flow_command(const std::string& case_path, const std::string& out_dir, bool force) {
   const FlowCaseConfig cfg = load_flow_case(case_path);
   if (std::filesystem::exists(out_dir) && !force)
     throw InputError("", {out_dir, 0, 0}, "the output directory exists; pass --force to write into it");
+  if (cfg.transient) {
+    FlowProblem problem = setup_flow_problem(cfg);  // every input check, before anything is written
+    std::filesystem::create_directories(out_dir);
+    return run_transient_flow(cfg, problem, out_dir, std::cout);
+  }
   const FlowProblem problem = setup_flow_problem(cfg);
   auto solver = make_flow_solver(cfg.flow.solver, cfg.flow.cg);
   FlowSolution sol;

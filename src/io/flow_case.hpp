@@ -3,6 +3,9 @@
 // parsers of the case-file sections it reads: units, domain, fluid,
 // fractures, flow. Each section parser takes the CaseNode of its section so
 // that coupled cases reuse them. Keys, units and defaults: docs/flow.md.
+#include <iosfwd>
+#include <limits>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -29,6 +32,11 @@ struct WellSpec {
   WellControl control = WellControl::pressure;
   double value = 0.0;  // pressure, or rate (volume / time; + injection)
   WellAttach attach = WellAttach::nearest_node;
+  // Transient runs only (see TransientWell): a rate well's pressure limit,
+  // the shut-in time, wellbore storage [volume / stress].
+  double pressure_limit = std::numeric_limits<double>::infinity();
+  double shut_in = std::numeric_limits<double>::infinity();
+  double storage = 0.0;
   std::string key_path;
   SourceMark mark;
 };
@@ -45,6 +53,21 @@ struct FlowSettings {
 // All four sides at p = 0, LDL^T solver, no wells.
 FlowSettings default_flow_settings();
 
+// The `transient:` section of a standalone flow case (docs/flow.md).
+struct TransientSettings {
+  double compressibility = 0.0;   // c_f [1 / stress], > 0
+  double end_time = 0.0;          // > 0
+  double time_step = 0.0;         // first step, > 0
+  double time_step_growth = 1.0;  // each step's dt is the last one times this, in [1, 10]
+  double max_time_step = std::numeric_limits<double>::infinity();
+  double theta = 1.0;             // scheme: backward_euler 1, crank_nicolson 0.5
+  std::string scheme = "backward_euler";
+  double initial_pressure = 0.0;  // everywhere at t = 0
+  long long output_every = 1;     // every k-th step goes to well_history.csv (and the last, and switches)
+  std::string key_path = "transient";
+  SourceMark mark;
+};
+
 struct DomainConfig {
   DomainBox box;
   double thickness = 1.0;  // W: out-of-plane thickness of the 2-D domain
@@ -56,6 +79,7 @@ struct FlowCaseConfig {
   FluidProperties fluid;
   FractureSet fractures;
   FlowSettings flow;
+  std::optional<TransientSettings> transient;  // absent: steady flow
   std::string case_file;
 };
 
@@ -64,6 +88,7 @@ FluidProperties parse_fluid(CaseNode fluid);
 // `base_dir`: where relative CSV paths start (the case file's folder).
 FractureSet parse_fractures(CaseNode fractures, const DomainBox& domain, const std::string& base_dir);
 FlowSettings parse_flow(CaseNode flow, const FluidProperties& fluid);
+TransientSettings parse_transient(CaseNode transient);
 
 // Parses units, domain, fluid, fractures and flow from the root. The caller
 // must have called CaseDocument::set_units(parse_units(root)) first, so that
@@ -72,7 +97,9 @@ FlowCaseConfig parse_flow_case(CaseNode root);
 // Reads a case file: units first, then the sections, then unknown keys are rejected.
 FlowCaseConfig load_flow_case(const std::string& path);
 
-// The network with wells attached and boundary conditions set.
+// The network with wells attached and boundary conditions set. With a
+// transient section a network (or a rate well's cluster) without a fixed
+// pressure is allowed (storage makes it well posed).
 struct FlowProblem {
   FlowNetwork network;
   FlowBoundary boundary;
@@ -85,8 +112,16 @@ FlowProblem setup_flow_problem(const FlowCaseConfig& config);
 
 // `hfdem flow CASE --out DIR [--force]`: parse, build, solve, write
 // nodes.csv, segments.csv, network.vtp and flow_summary.json into out_dir,
-// print a mass-balance report. Returns 0, or 1 when the solver did not
-// converge. Throws InputError for bad input or an existing out_dir without force.
+// print a mass-balance report. A case with a `transient:` section runs the
+// transient solve to its end time instead and also writes well_history.csv.
+// Returns 0, or 1 when the solver did not converge. Throws InputError for bad
+// input or an existing out_dir without force.
 int run_flow_command(const std::string& case_path, const std::string& out_dir, bool force);
+
+// The transient run of a parsed case (config.transient set) into out_dir
+// (which must exist); prints a report to `os`. Returns 0, or 1 when a step did
+// not converge (the run stops there; what it has is written).
+int run_transient_flow(const FlowCaseConfig& config, FlowProblem& problem, const std::string& out_dir,
+                       std::ostream& os);
 
 }  // namespace hfdem

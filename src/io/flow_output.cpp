@@ -198,6 +198,136 @@ void write_flow_outputs(const std::string& out_dir, const FlowCaseConfig& cfg, c
   f << j.dump(2) << '\n';
 }
 
+void write_well_history_header(std::ostream& os, std::size_t wells) {
+  os << "time,dt";
+  for (std::size_t k = 0; k < wells; ++k)
+    os << ",well" << k << "_pressure,well" << k << "_rate,well" << k << "_volume,well" << k << "_state";
+  os << ",injected_volume,stored_volume,pore_volume,outflow_volume,balance_relative\n";
+}
+
+void write_well_history_row(std::ostream& os, const TransientFlow& flow, double dt, double balance_relative) {
+  os << Num{flow.time()} << ',' << Num{dt};
+  for (std::size_t k = 0; k < flow.wells().size(); ++k)
+    os << ',' << Num{flow.well_pressure(k)} << ',' << Num{flow.well_rate(k)} << ',' << Num{flow.well_volume(k)} << ','
+       << well_state_name(flow.well_state(k));
+  os << ',' << Num{flow.injected_volume()} << ',' << Num{flow.stored_volume()} << ',' << Num{flow.pore_volume_change()}
+     << ',' << Num{flow.outflow_volume()} << ',' << Num{balance_relative} << '\n';
+}
+
+FlowSolution transient_end_state(const FlowNetwork& net, const TransientFlow& flow, const FluidProperties& fluid,
+                                 FlowBoundary& bc) {
+  bc = flow.boundary();
+  for (std::size_t k = 0; k < flow.wells().size(); ++k) {
+    const WellState st = flow.well_state(k);
+    if (st == WellState::pressure || st == WellState::limited) bc.fix(flow.wells()[k].node, flow.well_pressure(k));
+  }
+  FlowSolution sol;
+  sol.conductance = flow.conductance();
+  sol.pressure = flow.pressure();
+  sol.head.resize(sol.pressure.size());
+  for (std::size_t i = 0; i < sol.pressure.size(); ++i) sol.head[i] = fluid.head(sol.pressure[i]);
+  evaluate_balance(net, bc, sol.conductance, sol.pressure, sol.balance);
+  sol.ratios = aperture_ratios(net);
+  return sol;
+}
+
+nlohmann::json transient_summary(const FlowCaseConfig& cfg, const FlowProblem& problem, const TransientFlow& flow,
+                                 const TransientRunStats& stats) {
+  const TransientSettings& t = *cfg.transient;
+  const ApertureRatios ratios = aperture_ratios(problem.network);
+  nlohmann::json j;
+  j["mode"] = "transient";
+  j["nodes"] = problem.network.nodes.size();
+  j["segments"] = problem.network.segments.size();
+  j["fixed_nodes"] = flow.boundary().fixed_count();
+  j["solver"] = flow.solver().name();
+  j["scheme"] = t.scheme;
+  j["compressibility"] = t.compressibility;
+  j["end_time"] = t.end_time;
+  j["time"] = flow.time();
+  j["converged"] = stats.converged;
+  if (!stats.converged) j["stopped_at"] = stats.stopped_at;
+  j["steps"] = stats.steps;
+  j["solves"] = stats.solves;
+  j["well_switches"] = stats.switches;
+  j["factorizations"] = stats.factorizations;
+  j["min_dt"] = stats.min_dt;
+  j["max_dt"] = stats.max_dt;
+  j["injected_volume"] = flow.injected_volume();
+  j["stored_volume"] = flow.stored_volume();
+  j["pore_volume_change"] = flow.pore_volume_change();
+  j["outflow_volume"] = flow.outflow_volume();
+  j["cumulative_balance_relative"] = flow.cumulative_balance_relative();
+  j["max_step_balance_relative"] = flow.max_step_balance_relative();
+  j["mean_aperture_ratio"] = ratios.mean_aperture;
+  j["permeability_ratio"] = ratios.permeability;
+  j["units"] = cfg.units.name();
+  j["case"] = cfg.case_file;
+  nlohmann::json wells = nlohmann::json::array();
+  for (std::size_t k = 0; k < cfg.flow.wells.size(); ++k) {
+    const WellSpec& w = cfg.flow.wells[k];
+    wells.push_back({{"node", problem.well_nodes[k]},
+                     {"position", {w.position.x, w.position.y}},
+                     {"distance_to_node", problem.well_distance[k]},
+                     {"control", w.control == WellControl::rate ? "rate" : "pressure"},
+                     {"state", well_state_name(flow.well_state(k))},
+                     {"pressure", flow.well_pressure(k)},
+                     {"rate", flow.well_rate(k)},
+                     {"volume", flow.well_volume(k)},
+                     {"peak_pressure", flow.well_peak_pressure(k)},
+                     {"peak_time", flow.well_peak_time(k)}});
+  }
+  j["wells"] = wells;
+  return j;
+}
+
+void write_transient_outputs(const std::string& out_dir, const FlowCaseConfig& cfg, const FlowProblem& problem,
+                             const TransientFlow& flow, const TransientRunStats& stats) {
+  const FlowNetwork& net = problem.network;
+  FlowBoundary bc;
+  const FlowSolution sol = transient_end_state(net, flow, cfg.fluid, bc);
+  {
+    auto f = open_out(out_dir + "/nodes.csv");
+    write_nodes_csv(f, net, bc, sol);
+  }
+  {
+    auto f = open_out(out_dir + "/segments.csv");
+    write_segments_csv(f, net, sol);
+  }
+  {
+    auto f = open_out(out_dir + "/network.vtp");
+    write_network_vtp(f, net, bc, sol);
+  }
+  auto f = open_out(out_dir + "/flow_summary.json");
+  f << transient_summary(cfg, problem, flow, stats).dump(2) << '\n';
+}
+
+void print_transient_report(std::ostream& os, const FlowCaseConfig& cfg, const FlowProblem& problem,
+                            const TransientFlow& flow, const TransientRunStats& stats, const std::string& out_dir) {
+  std::ostringstream s;
+  s << std::setprecision(6);
+  s << "flow network: " << problem.network.nodes.size() << " nodes (" << problem.build.intersections
+    << " intersections, " << problem.build.boundary_nodes << " on the boundary, " << problem.build.tips
+    << " tips), " << problem.network.segments.size() << " segments, " << flow.boundary().fixed_count()
+    << " fixed nodes\n";
+  s << "transient (" << cfg.transient->scheme << ", " << flow.solver().name() << "): " << stats.steps
+    << " steps to t = " << flow.time() << ", dt " << stats.min_dt << " .. " << stats.max_dt << ", " << stats.solves
+    << " solves, " << stats.factorizations << " factorisations, " << stats.switches << " well switches"
+    << (stats.converged ? "" : ", NOT CONVERGED (stopped)") << "\n";
+  s << "volumes: injected " << flow.injected_volume() << ", stored " << flow.stored_volume() << ", pore change "
+    << flow.pore_volume_change() << ", outflow " << flow.outflow_volume() << "; relative imbalance "
+    << flow.cumulative_balance_relative() << " (max per step " << flow.max_step_balance_relative() << ")\n";
+  if (flow.max_step_balance_relative() > 1e-10)
+    s << "warning: a step's mass balance is off by more than 1e-10 relative (an inaccurate solve; try ldlt or "
+         "a lower flow.tolerance)\n";
+  for (std::size_t k = 0; k < cfg.flow.wells.size(); ++k)
+    s << "well " << k << ": node " << problem.well_nodes[k] << ", " << well_state_name(flow.well_state(k))
+      << ", pressure " << flow.well_pressure(k) << " (peak " << flow.well_peak_pressure(k) << " at t = "
+      << flow.well_peak_time(k) << "), rate " << flow.well_rate(k) << ", volume " << flow.well_volume(k) << "\n";
+  s << "wrote " << out_dir << "/{well_history.csv, nodes.csv, segments.csv, network.vtp, flow_summary.json}\n";
+  os << s.str();
+}
+
 void print_flow_report(std::ostream& os, const FlowCaseConfig& cfg, const FlowProblem& problem,
                        const FlowSolution& sol, const std::string& out_dir) {
   const SolveReport& r = sol.report;

@@ -9,6 +9,7 @@
 #include "flow/boundary.hpp"
 #include "flow/network.hpp"
 #include "flow/steady_flow.hpp"
+#include "flow/transient.hpp"
 
 namespace hfdem {
 
@@ -32,6 +33,37 @@ void write_flow_outputs(const std::string& out_dir, const FlowCaseConfig& cfg, c
 // A few lines: network size, clusters, solver, inflow/outflow and mass balance.
 void print_flow_report(std::ostream& os, const FlowCaseConfig& cfg, const FlowProblem& problem,
                        const FlowSolution& sol, const std::string& out_dir);
+
+// --- Transient runs -------------------------------------------------------
+
+struct TransientRunStats {
+  std::size_t steps = 0, solves = 0, switches = 0, factorizations = 0;
+  double min_dt = 0.0, max_dt = 0.0;
+  bool converged = true;    // every step's solve converged
+  double stopped_at = 0.0;  // time of the first step that did not converge (when !converged)
+};
+
+// time,dt,well<k>_pressure,well<k>_rate,well<k>_volume,well<k>_state (per
+// well),injected_volume,stored_volume,pore_volume,outflow_volume,balance_relative
+void write_well_history_header(std::ostream& os, std::size_t wells);
+// One row for the state after a step of length dt (0 for the initial state;
+// the balance column is that step's relative imbalance).
+void write_well_history_row(std::ostream& os, const TransientFlow& flow, double dt, double balance_relative);
+// The end state as a FlowSolution for nodes.csv, segments.csv and network.vtp:
+// pressures and heads, conductances, the segment flows and boundary flows at
+// the end pressures (instantaneous rates), the last solve's report. `bc`
+// receives the fixed nodes at the end (the sides and the wells held at a
+// pressure).
+FlowSolution transient_end_state(const FlowNetwork& net, const TransientFlow& flow, const FluidProperties& fluid,
+                                 FlowBoundary& bc);
+// flow_summary.json of a transient run ("mode": "transient").
+nlohmann::json transient_summary(const FlowCaseConfig& cfg, const FlowProblem& problem, const TransientFlow& flow,
+                                 const TransientRunStats& stats);
+// nodes.csv, segments.csv, network.vtp (end state) and flow_summary.json into out_dir.
+void write_transient_outputs(const std::string& out_dir, const FlowCaseConfig& cfg, const FlowProblem& problem,
+                             const TransientFlow& flow, const TransientRunStats& stats);
+void print_transient_report(std::ostream& os, const FlowCaseConfig& cfg, const FlowProblem& problem,
+                            const TransientFlow& flow, const TransientRunStats& stats, const std::string& out_dir);
 
 // RFC 4648 base64 (exposed for tests).
 std::string base64_encode(const void* data, std::size_t bytes);

@@ -5,9 +5,11 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <stdexcept>
 
 #include "core/error.hpp"
 #include "coupling/coupling.hpp"
@@ -99,12 +101,111 @@ void RunWriter::write_maps(const Simulation& sim, const std::string& tag) const 
 
 void RunWriter::begin(const Simulation&, const std::vector<SeriesColumn>& cols) {
   write_file_atomic(dir_ + "/case.resolved.yaml", resolved_case_yaml(case_));
-  series_.open(dir_ + "/series.csv");
+  std::string header;
   for (std::size_t k = 0; k < cols.size(); ++k)
-    series_ << (k ? "," : "") << cols[k].name << " [" << unit_label(cols[k].unit, case_.units) << "]";
-  series_ << "\n";
+    header += (k ? "," : "") + cols[k].name + " [" + unit_label(cols[k].unit, case_.units) + "]";
+  header += "\n";
+  if (resuming_) continue_series(header);
+  else {
+    series_.open(dir_ + "/series.csv");
+    series_ << header;
+  }
   series_.flush();
   series_.precision(12);
+}
+
+RunWriter::State RunWriter::state() const {
+  return {snapshot_times_, heads_first_written_, static_cast<std::uint64_t>(maps_written_)};
+}
+
+namespace {
+std::string snapshot_name(int k) {
+  char name[32];
+  std::snprintf(name, sizeof name, "%06d", k);
+  return name;
+}
+
+// Leftovers of an atomic write that a killed run did not finish.
+void remove_stale_temporaries(const fs::path& dir) {
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec)) return;
+  std::vector<fs::path> stale;
+  for (const auto& e : fs::directory_iterator(dir, ec))
+    if (e.is_regular_file() && e.path().extension() == ".tmp") stale.push_back(e.path());
+  for (const auto& f : stale) fs::remove(f, ec);
+}
+
+bool same_dir(const fs::path& a, const fs::path& b) {
+  std::error_code ec;
+  if (fs::exists(a) && fs::exists(b)) return fs::equivalent(a, b, ec);
+  return fs::weakly_canonical(a, ec) == fs::weakly_canonical(b, ec);
+}
+}  // namespace
+
+void RunWriter::resume(const State& s, std::int64_t step, const std::string& previous_dir) {
+  resuming_ = true;
+  resume_step_ = step;
+  const fs::path dir(dir_), prev(previous_dir);
+  fs::create_directories(dir / "vtk");
+  for (const fs::path& d : {dir, dir / "vtk", dir / "maps"}) remove_stale_temporaries(d);
+  if (!fs::exists(dir / "series.csv") && !previous_dir.empty() && !same_dir(dir, prev) &&
+      fs::exists(prev / "series.csv")) {
+    // A restart into another folder: the outputs up to the checkpoint first.
+    fs::copy_file(prev / "series.csv", dir / "series.csv");
+    for (std::size_t k = 0; k < s.snapshot_times.size(); ++k)
+      for (const char* kind : {"particles_", "bonds_", "network_"})
+        for (const char* ext : {".vtu", ".vtp"}) {
+          fs::path f = prev / "vtk" / (kind + snapshot_name(static_cast<int>(k)) + ext);
+          if (fs::exists(f)) fs::copy_file(f, dir / "vtk" / f.filename(), fs::copy_options::overwrite_existing);
+        }
+    if (fs::is_directory(prev / "maps")) {
+      fs::create_directories(dir / "maps");
+      for (const auto& e : fs::directory_iterator(prev / "maps"))
+        if (e.is_regular_file())
+          fs::copy_file(e.path(), dir / "maps" / e.path().filename(), fs::copy_options::overwrite_existing);
+    }
+  }
+  snapshot_times_.clear();
+  snapshot_count_ = 0;
+  for (double t : s.snapshot_times) {
+    const std::string name = snapshot_name(snapshot_count_++);
+    particles_pvd_.add(t, "vtk/particles_" + name + ".vtu");
+    bonds_pvd_.add(t, "vtk/bonds_" + name + ".vtu");
+    if (coupling_) network_pvd_.add(t, "vtk/network_" + name + ".vtp");
+    snapshot_times_.push_back(t);
+  }
+  heads_first_written_ = s.heads_first_written;
+  maps_written_ = static_cast<std::size_t>(s.maps_written);
+}
+
+// series.csv of a restarted run: the header, the rows up to the checkpoint's
+// step (complete lines only: a run killed mid-row leaves a partial one),
+// then appended to.
+void RunWriter::continue_series(const std::string& header) {
+  const std::string path = dir_ + "/series.csv";
+  std::string kept = header;
+  if (fs::exists(path)) {
+    std::ifstream in(path, std::ios::binary);
+    std::stringstream buf;
+    buf << in.rdbuf();
+    const std::string text = buf.str();
+    if (text.compare(0, header.size(), header) != 0)
+      throw std::runtime_error(path + " has other columns than this case writes; move it away to restart here");
+    std::size_t pos = header.size();
+    while (pos < text.size()) {
+      const std::size_t nl = text.find('\n', pos);
+      if (nl == std::string::npos) break;
+      const std::string line = text.substr(pos, nl + 1 - pos);
+      char* end = nullptr;
+      const double step = std::strtod(line.c_str(), &end);
+      if (end == line.c_str() || step > static_cast<double>(resume_step_)) break;
+      kept += line;
+      pos = nl + 1;
+    }
+  }
+  write_file_atomic(path, kept);
+  series_.open(path, std::ios::app);
+  if (!series_) throw std::runtime_error("cannot append to " + path);
 }
 
 void RunWriter::sample(const Simulation& sim, const std::vector<double>& row) {
@@ -127,8 +228,8 @@ void RunWriter::sample(const Simulation& sim, const std::vector<double>& row) {
 
 void RunWriter::snapshot(const Simulation& sim) {
   if (!case_.output.vtk) return;
-  char name[64];
-  std::snprintf(name, sizeof name, "%06d", snapshot_count_++);
+  const std::string name = snapshot_name(snapshot_count_++);
+  snapshot_times_.push_back(sim.time);
   std::string pf = std::string("vtk/particles_") + name + ".vtu";
   std::string bf = std::string("vtk/bonds_") + name + ".vtu";
   write_particles_vtu(dir_ + "/" + pf, sim);
@@ -158,6 +259,7 @@ void RunWriter::finish(const Simulation& sim, const RunSummary& s, const SetupRe
   j["dt_critical"] = setup.dt_crit;
   j["wall_seconds"] = s.wall_seconds;
   j["stop_reason"] = s.stop_reason;
+  if (!restarted_from_.empty()) j["restarted_from"] = restarted_from_;
   nlohmann::json fin;
   for (std::size_t k = 0; k < s.columns.size() && k < s.final_row.size(); ++k) fin[s.columns[k].name] = s.final_row[k];
   j["final"] = fin;
@@ -255,7 +357,8 @@ std::string resolved_case_yaml(const CaseConfig& c) {
   if (c.time.dt > 0) e << YAML::Key << "dt" << YAML::Value << c.time.dt;
   else e << YAML::Key << "dt" << YAML::Value << "auto";
   e << YAML::Key << "safety" << YAML::Value << c.time.safety << YAML::Key << "allow_unstable" << YAML::Value
-    << c.time.allow_unstable << YAML::Key << "steps" << YAML::Value << c.time.steps << YAML::Key << "end_time"
+    << c.time.allow_unstable << YAML::Key << "energy_check" << YAML::Value << c.time.energy_check
+    << YAML::Key << "steps" << YAML::Value << c.time.steps << YAML::Key << "end_time"
     << YAML::Value << c.time.end_time << YAML::EndMap;
   e << YAML::Key << "test" << YAML::Value << YAML::BeginMap << YAML::Key << "type" << YAML::Value << c.test.type
     << YAML::Key << "platen_speed" << YAML::Value << c.test.platen_speed << YAML::Key << "stop_fraction"
@@ -263,6 +366,9 @@ std::string resolved_case_yaml(const CaseConfig& c) {
     << YAML::EndMap;
   e << YAML::Key << "output" << YAML::Value << YAML::BeginMap << YAML::Key << "interval" << YAML::Value
     << c.output.interval << YAML::Key << "vtk" << YAML::Value << c.output.vtk << YAML::EndMap;
+  e << YAML::Key << "checkpoint" << YAML::Value << YAML::BeginMap << YAML::Key << "enabled" << YAML::Value
+    << c.checkpoint.enabled << YAML::Key << "interval" << YAML::Value << c.checkpoint.interval << YAML::Key << "keep"
+    << YAML::Value << c.checkpoint.keep << YAML::EndMap;
   e << YAML::EndMap;
   return std::string(e.c_str()) + "\n";
 }

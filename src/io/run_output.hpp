@@ -8,9 +8,11 @@
 //                     (heads, apertures, flows) and the paper's figure data
 //   case.resolved.yaml the case with every default filled in
 //   hfdem.log         what was printed
+#include <cstdint>
 #include <fstream>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "io/vtk.hpp"
 #include "sim/runner.hpp"
@@ -36,7 +38,27 @@ class RunWriter : public RunObserver {
   void extra_values(const Simulation& sim, std::vector<double>& row) const override;
   void finish(const Simulation& sim, const RunSummary& s, const SetupReport& setup);
 
+  // What the writer needs to continue its outputs after a restart (kept in
+  // checkpoints): the snapshots written so far and the maps already out.
+  struct State {
+    std::vector<double> snapshot_times;  // snapshot k is vtk/*_%06d k, at this time
+    bool heads_first_written = false;
+    std::uint64_t maps_written = 0;
+  };
+  State state() const;
+  // Continue the outputs of a run from a checkpoint at `step`, before
+  // begin(): series.csv keeps its header and rows up to `step` (later rows,
+  // written before an interruption, are dropped) and is appended to; the
+  // .pvd collections list the snapshots of `s`. When this folder has no
+  // series.csv yet, the outputs up to the checkpoint are first copied from
+  // `previous_dir` (the folder the checkpoint was written in), if it has them.
+  void resume(const State& s, std::int64_t step, const std::string& previous_dir);
+  // The restart that resume() set up (for summary.json); empty otherwise.
+  void set_restarted_from(std::string checkpoint) { restarted_from_ = std::move(checkpoint); }
+  const std::string& dir() const { return dir_; }
+
  private:
+  void continue_series(const std::string& header);
   void write_heads(const std::string& name) const;
   void write_maps(const Simulation& sim, const std::string& tag) const;
   std::string dir_;
@@ -47,6 +69,10 @@ class RunWriter : public RunObserver {
   const HydroCoupling* coupling_;
   bool heads_first_written_ = false;
   std::size_t maps_written_ = 0;
+  std::vector<double> snapshot_times_;
+  bool resuming_ = false;
+  std::int64_t resume_step_ = 0;
+  std::string restarted_from_;
 };
 
 // YAML text of the resolved case (every key, defaults filled in).

@@ -5,6 +5,7 @@
 // when some particle has moved more than skin/2 since the last build, which
 // guarantees that no contact is missed in between. Cost O(N).
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 #include "particles/particles.hpp"
@@ -24,6 +25,14 @@ class NeighborSearch {
   bool needs_rebuild(const Particles& p) const;
   void build(const Particles& p, PairIndex& out);
   std::int64_t builds() const { return builds_; }
+  // The state that decides when the next rebuild happens (for checkpoints):
+  // positions at the last build and the number of builds so far. The cell
+  // arrays are scratch of build() and need no saving.
+  const std::vector<Vec3>& positions_at_build() const { return x_at_build_; }
+  void restore(std::vector<Vec3> x_at_build, std::int64_t builds) {
+    x_at_build_ = std::move(x_at_build);
+    builds_ = builds;
+  }
 
  private:
   double skin_;

@@ -1,5 +1,7 @@
 #include "particles/particles.hpp"
 
+#include <algorithm>
+#include <limits>
 #include <numbers>
 
 namespace hfdem {
@@ -36,6 +38,22 @@ void Particles::set_radius(std::size_t i, double r, double rho) {
 double Particles::volume(std::size_t i) const {
   double r = radius[i];
   return dim == Dim::two ? std::numbers::pi * r * r : 4.0 / 3.0 * std::numbers::pi * r * r * r;
+}
+
+ParticleBounds particle_bounds(const Particles& p) {
+  ParticleBounds b;
+  b.lo = {std::numeric_limits<double>::max(), std::numeric_limits<double>::max(), std::numeric_limits<double>::max()};
+  b.hi = -b.lo;
+  if (p.size() == 0) return {};
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    for (int d = 0; d < 3; ++d) {
+      b.lo[d] = std::min(b.lo[d], p.x[i][d] - p.radius[i]);
+      b.hi[d] = std::max(b.hi[d], p.x[i][d] + p.radius[i]);
+    }
+    b.mean_diameter += 2 * p.radius[i];
+  }
+  b.mean_diameter /= static_cast<double>(p.size());
+  return b;
 }
 
 double Particles::kinetic_energy() const {

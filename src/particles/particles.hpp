@@ -34,6 +34,13 @@ struct Particles {
   double kinetic_energy() const;  // translational + rotational
 };
 
+// Bounding box of the particles' surfaces (x - R .. x + R) and their mean diameter.
+struct ParticleBounds {
+  Vec3 lo, hi;
+  double mean_diameter = 0;
+};
+ParticleBounds particle_bounds(const Particles& p);
+
 // Mass and rotational inertia of a disc (2-D, unit thickness) or sphere.
 double particle_mass(Dim d, double r, double rho);
 double particle_inertia(Dim d, double r, double mass);  // 1/2 m R^2 disc, 2/5 m R^2 sphere

@@ -33,16 +33,9 @@ double fit_slope(const std::vector<double>& x, const std::vector<double>& y) {
 
 LoadingTest::LoadingTest(const TestConfig& cfg, const Simulation& sim) : cfg_(cfg) {
   const auto& p = sim.particles;
-  Vec3 lo{1e300, 1e300, 1e300}, hi = -lo;
-  double dmean = 0;
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    for (int d = 0; d < 3; ++d) {
-      lo[d] = std::min(lo[d], p.x[i][d] - p.radius[i]);
-      hi[d] = std::max(hi[d], p.x[i][d] + p.radius[i]);
-    }
-    dmean += 2 * p.radius[i];
-  }
-  dmean /= static_cast<double>(p.size());
+  const ParticleBounds bb = particle_bounds(p);
+  const Vec3 lo = bb.lo, hi = bb.hi;
+  const double dmean = bb.mean_diameter;
   thickness_ = p.dim == Dim::two ? sim.walls.thickness : hi.z - lo.z;
   diameter_ = hi.x - lo.x;
   // Lateral strain from the particles of the outermost diameter on each side.

@@ -140,15 +140,21 @@ SetupReport build_simulation(const CaseConfig& case_in, Simulation& sim, const A
     p.add(static_cast<std::int64_t>(p.size()), q.x, q.r, mat.density, E, mat.friction);
   }
   if (p.size() == 0) throw InputError("particles", {}, "the packing holds no particle; check its size");
+  if (c.packing.type == "random") {
+    double solid = 0;
+    for (std::size_t i = 0; i < p.size(); ++i) solid += p.volume(i);
+    const Vec3& b = c.packing.size;
+    rep.solid_fraction = solid / (b.x * b.y * (c.dim == Dim::two ? 1.0 : b.z));
+    if (rep.solid_fraction < c.packing.solid_fraction * 0.99)
+      rep.warnings.push_back("the random packing reached a solid fraction of " + std::to_string(rep.solid_fraction) +
+                             ", short of the requested " + std::to_string(c.packing.solid_fraction) +
+                             " (jammed; particles were shrunk to remove their overlaps)");
+  }
   sim.contact_params.stiffness_ratio = mat.stiffness_ratio;
 
   // Walls around the packing.
-  Vec3 lo{1e300, 1e300, 1e300}, hi = -lo;
-  for (std::size_t i = 0; i < p.size(); ++i)
-    for (int d = 0; d < 3; ++d) {
-      lo[d] = std::min(lo[d], p.x[i][d] - p.radius[i]);
-      hi[d] = std::max(hi[d], p.x[i][d] + p.radius[i]);
-    }
+  const ParticleBounds bb = particle_bounds(p);
+  const Vec3 lo = bb.lo, hi = bb.hi;
   for (const auto& wc : c.walls) {
     Wall w;
     w.axis = wc.axis;
@@ -160,10 +166,7 @@ SetupReport build_simulation(const CaseConfig& case_in, Simulation& sim, const A
     w.max_speed = wc.max_speed > 0 ? wc.max_speed : 1e-3 * std::sqrt(mat.modulus / mat.density);
     sim.walls.wall.push_back(w);
   }
-  double rmean = 0;
-  for (double r : p.radius) rmean += r;
-  rmean /= static_cast<double>(p.size());
-  sim.neighbors = NeighborSearch(0.2 * rmean);
+  sim.neighbors = NeighborSearch(0.1 * bb.mean_diameter);
   sim.integrator.damping = c.damping;
   sim.integrator.gravity = c.gravity;
 

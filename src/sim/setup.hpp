@@ -18,6 +18,7 @@ struct SetupReport {
   std::size_t bonds_formed = 0;
   std::size_t bonds_cut = 0;  // removed by after_bonds (fractures)
   std::int64_t consolidation_steps = 0;
+  double solid_fraction = 0;  // achieved, for random packings
   std::vector<std::string> warnings;
 };
 

@@ -154,6 +154,8 @@ void EnergyMonitor::after_step(const Simulation& sim) {
     const Vec3 g = sim.integrator.gravity;
     for (std::size_t i = 0; i < p.size(); ++i) power += std::abs(dot(g * p.mass[i] + p.f_ext[i], p.v[i]));
   }
+  const auto& tr = sim.tractions;
+  for (std::size_t k = 0; k < tr.particle.size(); ++k) power += std::abs(dot(tr.force[k], p.v[tr.particle[k]]));
   // A held particle keeps its velocity whatever the forces on it: it acts as a moving boundary.
   for (auto i : held_) power += std::abs(dot(p.f[i], p.v[i])) + std::abs(dot(p.m[i], p.w[i]));
   work += power * sim.integrator.dt;

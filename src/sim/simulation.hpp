@@ -99,8 +99,8 @@ class Simulation {
 // Blow-up detection from the energy balance. Local damping, friction and
 // bond breaks only take energy out, so the kinetic energy can never exceed
 // the energy held at the start (kinetic + elastic) plus the work the loads
-// did since: walls (|F v| each), gravity and fluid forces (|f . v| per
-// particle) and particles held at a set velocity. An unstable integration
+// did since: walls (|F v| each), boundary tractions, gravity and fluid
+// forces (|f . v| per particle) and particles held at a set velocity. An unstable integration
 // creates energy from nothing and grows exponentially; it is stopped once
 //   KE > factor x (initial + work) + floor,
 // floor = 1e-12 x sum m (R/dt)^2 / 2 (motion of 1e-6 radius per step), which

@@ -13,7 +13,32 @@
 #include "contact/micro_params.hpp"
 #include "sim/simulation.hpp"
 
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
 namespace hfdem::verif {
+
+// Runs the enclosing scope on one thread. For models of a few particles a
+// parallel region per phase costs more than the work, and two test
+// processes side by side (ctest -j2) would oversubscribe the cores. Results
+// do not depend on the thread count (Invariance.* checks that bitwise).
+class SerialThreads {
+ public:
+#ifdef _OPENMP
+  SerialThreads() : prev_(omp_get_max_threads()) { omp_set_num_threads(1); }
+  ~SerialThreads() { omp_set_num_threads(prev_); }
+#else
+  SerialThreads() = default;
+#endif
+  SerialThreads(const SerialThreads&) = delete;
+  SerialThreads& operator=(const SerialThreads&) = delete;
+
+ private:
+#ifdef _OPENMP
+  int prev_;
+#endif
+};
 
 // Relative error of a measured value against the closed form.
 inline double rel_err(double measured, double expected) { return (measured - expected) / expected; }
