@@ -35,7 +35,7 @@ fuzz:
 	@cmake --preset fuzz >/dev/null
 	@cmake --build --preset fuzz -j $(JOBS)
 	@mkdir -p build/fuzz/corpus build/fuzz/artifacts
-	./build/fuzz/fuzz_case_loader build/fuzz/corpus cases tests/cli/malformed -dict=fuzz/case.dict \
+	./build/fuzz/fuzz_case_loader build/fuzz/corpus cases tests/cli/malformed fuzz/seeds -dict=fuzz/case.dict \
 	  -max_total_time=$(FUZZ_TIME) -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 \
 	  -artifact_prefix=build/fuzz/artifacts/
 

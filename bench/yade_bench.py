@@ -3,7 +3,10 @@
 #
 #   yade -n -x -j T bench/yade_bench.py --nx NX --ny NY [--nz NZ] --steps S [--warmup W] [--safety F]
 #
-# Prints one JSON line with the fields of `hfdem bench` (code "yade").
+# Prints one JSON line with the fields of `hfdem bench` (code "yade"), plus
+# cpu_seconds (process CPU time of the stepping, all threads: on a shared
+# machine a steadier measure than the wall clock), max_velocity (a check
+# that the run stayed stable) and yade_version.
 # Threads come from yade's own `-j T` (OpenMP); the JSON reports O.numThreads.
 #
 # The assembly is the one bench/bench_dem.cpp builds:
@@ -23,7 +26,10 @@
 #     depth, as hfdem's L0 = distance at formation);
 #   - bottom row fixed, top row moving down at 1e-5; gravity (0, -1e-4, 0);
 #     local damping 0.7 (NewtonIntegrator);
-#   - O.dt = safety x PWaveTimeStep() (YADE's own estimate; safety 0.5 by default).
+#   - O.dt = safety x PWaveTimeStep() (YADE's own estimate). Safety 0.3 by
+#     default: with six bonds and bending springs per sphere the P-wave
+#     estimate is not conservative (0.5 blows up within 200 steps on 20 x 20,
+#     0.4 holds); the cost per step does not depend on dt.
 # Only the stepping is timed (O.run(steps, True)), after `warmup` steps.
 import argparse
 import json
@@ -40,7 +46,7 @@ ap.add_argument("--ny", type=int, default=100)
 ap.add_argument("--nz", type=int, default=1)
 ap.add_argument("--steps", type=int, default=1000)
 ap.add_argument("--warmup", type=int, default=50)
-ap.add_argument("--safety", type=float, default=0.5)
+ap.add_argument("--safety", type=float, default=0.3)
 ap.add_argument("--seed", type=int, default=1)
 ap.add_argument("--threads", type=int, default=0, help="informational; yade takes the thread count from -j")
 args = ap.parse_args(sys.argv[1:])
@@ -117,8 +123,10 @@ for e in O.engines:
     e.execTime = 0
 actions0 = O.engines[1].numAction
 t0 = time.perf_counter()
+c0 = time.process_time()
 O.run(args.steps, True)
 secs = time.perf_counter() - t0
+cpu = time.process_time() - c0
 O.timingEnabled = False
 
 # A blow-up would make the comparison meaningless: check the state is sane.
@@ -139,6 +147,7 @@ out = {
     "steps": args.steps,
     "warmup_steps": args.warmup,
     "seconds": secs,
+    "cpu_seconds": cpu,  # CPU time of the process (all threads) during the stepping
     "setup_seconds": setup_s,
     "dt": O.dt,
     "particle_steps_per_s": n * args.steps / secs,

@@ -25,5 +25,6 @@ set_target_properties(fuzz_case_loader PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PRO
 # (no mutation); a crash or a sanitizer report fails the test.
 add_test(NAME fuzz_case_loader_corpus
          COMMAND fuzz_case_loader -runs=0 -rss_limit_mb=4096
-                 ${PROJECT_SOURCE_DIR}/cases ${PROJECT_SOURCE_DIR}/tests/cli/malformed)
+                 ${PROJECT_SOURCE_DIR}/cases ${PROJECT_SOURCE_DIR}/tests/cli/malformed
+                 ${CMAKE_CURRENT_SOURCE_DIR}/seeds)
 set_tests_properties(fuzz_case_loader_corpus PROPERTIES LABELS fuzz)

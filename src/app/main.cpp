@@ -49,7 +49,10 @@ int cmd_check(const std::string& path) {
   for (const auto& w : b->setup.warnings) std::cerr << "warning: " << w << "\n";
   RunControl rc = plan_run(b->config, b->sim);
   std::cout << path << ": ok. " << describe(*b) << ", dt = " << b->setup.dt << " (critical estimate "
-            << b->setup.dt_crit << "), up to " << rc.max_steps << " steps" << std::endl;
+            << b->setup.dt_crit << "), up to " << rc.max_steps << " steps";
+  if (const std::int64_t every = checkpoint_interval(b->config, rc); every > 0)
+    std::cout << ", a checkpoint every " << every << " steps";
+  std::cout << std::endl;
   return 0;
 }
 

@@ -3,9 +3,9 @@
 //   phi = 1 - (solid volume of particles inside the cell) / (cell volume)
 // with each particle's volume shared among cells by overlap, not by centre.
 // The cell is a square (2-D; unit thickness) of side `cell` centred on the
-// intersection. The overlap of a disc with a rectangle is integrated along x
-// in the angle variable (x = c.x + r cos t) with a composite Gauss-Legendre
-// rule split at the kinks of the integrand (error below 1e-13 of pi r^2).
+// intersection. The overlap of a disc with a rectangle is exact: inclusion-
+// exclusion over the rectangle's corners of the disc's area in a quadrant,
+// which has a closed form in sqrt and asin.
 #include <vector>
 
 #include "particles/particles.hpp"
@@ -26,7 +26,12 @@ class PorosityProbe {
  private:
   std::vector<Vec3> centres_;
   double cell_;
-  std::vector<std::uint32_t> bin_start_, bin_items_;
+  void build_candidates(const Particles& p);
+  // Per cell, the particles that can overlap it; rebuilt once a particle
+  // has moved more than margin_ since the last build.
+  std::vector<std::uint32_t> cand_start_, cand_;
+  std::vector<Vec3> x_at_build_;
+  double margin_ = 0;
 };
 
 }  // namespace hfdem

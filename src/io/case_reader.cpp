@@ -4,6 +4,7 @@
 #include <cmath>
 #include <fstream>
 #include <functional>
+#include <map>
 #include <sstream>
 
 namespace hfdem {
@@ -31,6 +32,34 @@ std::string key_text(const std::string& file, const YAML::Node& key, const std::
   return key.Scalar();
 }
 
+// YAML wants the keys of a map unique, but yaml-cpp keeps every pair and a
+// lookup finds the first, so a repeated key (a second `time:` further down)
+// would be silently ignored. `budget` bounds the walk: aliases let a short
+// file name a tree of billions of nodes.
+void reject_duplicate_keys(const std::string& file, const YAML::Node& n, const std::string& path,
+                           std::size_t& budget) {
+  if (budget == 0)
+    throw InputError("", {file, 0, 0}, "the document holds too many nodes (more than 1e7, counting each use of an alias)");
+  --budget;
+  if (n.IsMap()) {
+    std::map<std::string, int> seen;  // key -> line of its first use
+    for (auto it = n.begin(); it != n.end(); ++it) {
+      if (!it->first.IsScalar()) continue;  // reported where the map is read (key_text)
+      const std::string k = it->first.Scalar();
+      const std::string kp = path.empty() ? k : path + "." + k;
+      const SourceMark m = mark_of(file, it->first);
+      auto [pos, fresh] = seen.emplace(k, m.line);
+      if (!fresh)
+        throw InputError(kp, m, "duplicate key (first given at line " + std::to_string(pos->second) +
+                                    "); a key may appear once in a mapping");
+      reject_duplicate_keys(file, it->second, kp, budget);
+    }
+  } else if (n.IsSequence()) {
+    for (std::size_t i = 0; i < n.size(); ++i)
+      reject_duplicate_keys(file, n[i], path + "[" + std::to_string(i) + "]", budget);
+  }
+}
+
 std::shared_ptr<CaseDocument::State> parse(const std::string& text, const std::string& name) {
   auto s = std::make_shared<CaseDocument::State>();
   s->file = name;
@@ -45,6 +74,8 @@ std::shared_ptr<CaseDocument::State> parse(const std::string& text, const std::s
     throw InputError("", {name, 0, 0}, "the case file is empty; expected a YAML mapping of case keys");
   if (!s->doc.IsMap())
     throw InputError("", mark_of(name, s->doc), "expected a YAML mapping of case keys at the top level");
+  std::size_t budget = 10000000;
+  reject_duplicate_keys(name, s->doc, "", budget);
   return s;
 }
 }  // namespace

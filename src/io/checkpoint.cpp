@@ -254,7 +254,7 @@ std::uint64_t fnv1a64(const void* data, std::size_t n, std::uint64_t h) {
 CaseIdentity case_identity(const std::string& case_path) {
   YAML::Node root;
   try {
-    root = YAML::LoadFile(case_path);
+    root.reset(YAML::LoadFile(case_path));  // reset: operator= would assign content
   } catch (const YAML::Exception& e) {
     throw InputError("", {case_path, 0, 0}, std::string("cannot read the case: ") + e.what());
   }

@@ -258,6 +258,12 @@ void RunWriter::finish(const Simulation& sim, const RunSummary& s, const SetupRe
   j["dt"] = setup.dt;
   j["dt_critical"] = setup.dt_crit;
   j["wall_seconds"] = s.wall_seconds;
+  {
+    nlohmann::json share;
+    const double tot = sim.timers.total();
+    for (int ph = 0; ph < ph_count; ++ph) share[phase_name(ph)] = tot > 0 ? sim.timers.seconds[ph] / tot : 0.0;
+    j["phase_share"] = share;
+  }
   j["stop_reason"] = s.stop_reason;
   if (!restarted_from_.empty()) j["restarted_from"] = restarted_from_;
   nlohmann::json fin;

@@ -31,6 +31,28 @@ TEST(DiscRectangleOverlap, ClosedFormCuts) {
   EXPECT_EQ(disc_rectangle_overlap(c, r, 2.0, 3.0, -5, 5), 0.0);
 }
 
+TEST(DiscRectangleOverlap, AgreesWithNumericalIntegrationOnRandomCases) {
+  // Midpoint rule over x in [max(x0, c.x - r), min(x1, c.x + r)] of the
+  // clipped chord length, 200000 panels: its error (dominated by the
+  // square-root ends and the kinks) is below 1e-8 of pi r^2.
+  Rng rng(11);
+  for (int t = 0; t < 200; ++t) {
+    const double r = rng.uniform(0.2, 1.0);
+    const Vec3 c{rng.uniform(-1, 1), rng.uniform(-1, 1), 0};
+    double x0 = rng.uniform(-1.5, 1.5), x1 = x0 + rng.uniform(0.01, 2), y0 = rng.uniform(-1.5, 1.5),
+           y1 = y0 + rng.uniform(0.01, 2);
+    const int n = 200000;
+    const double a = std::max(x0, c.x - r), b = std::min(x1, c.x + r);
+    double sum = 0, dx = (b - a) / n;
+    for (int k = 0; k < n && b > a; ++k) {
+      double x = a + (k + 0.5) * dx;
+      double s = std::sqrt(std::max(0.0, r * r - (x - c.x) * (x - c.x)));
+      sum += std::max(0.0, std::min(c.y + s, y1) - std::max(c.y - s, y0)) * dx;
+    }
+    EXPECT_NEAR(disc_rectangle_overlap(c, r, x0, x1, y0, y1), sum, 1e-6 * std::numbers::pi * r * r) << t;
+  }
+}
+
 TEST(LocalPorosity, SquareLatticeIsOneMinusPiOverFour) {
   // Discs of radius R on a square grid of spacing 2R: solid fraction pi/4 in
   // any window made of whole lattice cells, whatever particles it cuts.

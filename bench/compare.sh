@@ -1,0 +1,208 @@
+#!/usr/bin/env bash
+# hfdem against YADE (and ESyS-Particle with --esys) on the benchmark
+# assembly of `hfdem bench` (bench/bench_dem.hpp, bench/yade_bench.py):
+# a bonded hexagonal monolayer, bottom row fixed, top row a moving platen,
+# gravity, local damping 0.7, each code's own stable time step.
+#
+#   bench/compare.sh [--full] [--repeats N] [--work PS] [--threads "1 2"] [--sizes "100 200"] [--esys] [--out DIR]
+#
+#   --full       also 400x400 and 1000x1000 (1,000,000 particles: YADE needs
+#                a few GB and several minutes of set-up there)
+#   --repeats N  runs of each code per size and thread count; the best is
+#                kept (default 3: the machine may be shared, the best of
+#                several runs is the least disturbed one)
+#   --work PS    particle-steps per run (default 1e7): steps = PS / particles
+#   --esys       also ESyS-Particle (Debian package esys-particle 2.3.5), if
+#                bench/esys_bench.py is present and runs
+#   --out DIR    where the raw JSON lines go (default build/compare)
+#
+# Installs what is missing (yade via apt-get, with sudo when not root),
+# builds hfdem (make build), runs both codes on the same assembly in one go,
+# alternating them, and prints a table: particle-steps per second of each
+# code and the ratio hfdem/yade per size and thread count, with the date
+# and the machine (nproc, CPU model, load average before and after).
+# Numbers on a loaded machine are noisy: read the load average it prints.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+ROOT=$(pwd)
+
+FULL=0
+REPEATS=3
+WORK=10000000
+THREADS="1 2"
+SIZES=""
+ESYS=0
+OUT="$ROOT/build/compare"
+while [[ $# -gt 0 ]]; do
+  case "$1" in
+    --full) FULL=1 ;;
+    --repeats) REPEATS="$2"; shift ;;
+    --work) WORK="$2"; shift ;;
+    --threads) THREADS="$2"; shift ;;
+    --sizes) SIZES="$2"; shift ;;
+    --esys) ESYS=1 ;;
+    --out) OUT="$2"; shift ;;
+    -h|--help) sed -n '2,25p' "$0"; exit 0 ;;
+    *) echo "compare.sh: unknown option $1 (see --help)" >&2; exit 2 ;;
+  esac
+  shift
+done
+if [[ -z "$SIZES" ]]; then
+  SIZES="100 200"
+  [[ $FULL == 1 ]] && SIZES="100 200 400 1000"
+fi
+
+SUDO=""
+[[ $(id -u) != 0 ]] && SUDO="sudo"
+apt_install() {
+  $SUDO apt-get update -q
+  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -q --no-install-recommends "$@"
+}
+if ! command -v yade >/dev/null 2>&1; then
+  echo "== installing yade (Debian package)" >&2
+  apt_install yade >&2
+fi
+if [[ $ESYS == 1 ]] && ! command -v esysparticle >/dev/null 2>&1; then
+  echo "== installing esys-particle (Debian package)" >&2
+  apt_install esys-particle >&2
+fi
+
+echo "== building hfdem (make build)" >&2
+make build >&2
+HFDEM="$ROOT/build/release/hfdem"
+
+mkdir -p "$OUT"
+STAMP=$(date -u +%Y%m%dT%H%M%SZ)
+RAW="$OUT/compare_$STAMP.jsonl"
+: >"$RAW"
+
+LOAD_BEFORE=$(cut -d' ' -f1-3 /proc/loadavg)
+DATE=$(date -u '+%Y-%m-%d %H:%M UTC')
+CPU=$(grep -m1 'model name' /proc/cpuinfo | sed 's/.*: //')
+NPROC=$(nproc)
+MEM=$(awk '/MemTotal/ {printf "%.1f GiB", $2/1048576}' /proc/meminfo)
+YADE_VERSION=$(dpkg-query -W -f='${Version}' yade 2>/dev/null || echo "?")
+HFDEM_VERSION=$("$HFDEM" --version 2>/dev/null | head -1)
+GIT=$(git rev-parse --short HEAD 2>/dev/null || echo "?")
+DIRTY=$(git status --porcelain --untracked-files=no 2>/dev/null | grep -q . && echo " (+ uncommitted changes)" || true)
+
+# One JSON line from a command's output (yade prints its banner first).
+json_line() { grep -m1 '^{' || true; }
+field() { python3 -c 'import json,sys; d=json.loads(sys.argv[1]); print(d.get(sys.argv[2], ""))' "$1" "$2"; }
+
+# hfdem's JSON line plus cpu_total: the CPU time (user + system, all
+# threads) of the whole process, set-up included.
+hfdem_json() {  # nx threads steps
+  python3 - "$HFDEM" bench --nx "$1" --ny "$1" --threads "$2" --steps "$3" <<'PY'
+import json, resource, subprocess, sys
+r = subprocess.run(sys.argv[1:], capture_output=True, text=True)
+u = resource.getrusage(resource.RUSAGE_CHILDREN)
+for line in r.stdout.splitlines():
+    if line.startswith("{"):
+        d = json.loads(line)
+        d["cpu_total"] = u.ru_utime + u.ru_stime
+        print(json.dumps(d, sort_keys=True))
+        break
+PY
+}
+# The stepping's CPU time is that of S steps less that of 1 step (set-up
+# plus one step, measured once per size and thread count): it counts only
+# the time the process ran, so a loaded machine disturbs it far less than
+# the wall clock.
+HFDEM_BASE=""
+run_hfdem() {  # nx threads steps
+  local j
+  j=$(hfdem_json "$1" "$2" "$3")
+  [[ -z "$j" ]] && return 0
+  python3 - "$j" "$HFDEM_BASE" <<'PY'
+import json, sys
+d = json.loads(sys.argv[1])
+base = json.loads(sys.argv[2]) if sys.argv[2] else None
+if base and d["steps"] > 1:
+    cpu = d["cpu_total"] - base["cpu_total"]
+    d["cpu_seconds"] = cpu * d["steps"] / (d["steps"] - 1)  # per S steps
+print(json.dumps(d, sort_keys=True))
+PY
+}
+run_yade() {  # nx threads steps
+  (cd "$OUT" && yade -n -x -j "$2" "$ROOT/bench/yade_bench.py" --nx "$1" --ny "$1" --threads "$2" \
+     --steps "$3" --warmup 20 2>/dev/null) | json_line
+}
+run_esys() {  # nx threads steps
+  [[ -f "$ROOT/bench/esys_bench.py" ]] || return 0
+  (cd "$OUT" && timeout 3600 mpirun --allow-run-as-root --oversubscribe -np $(( $2 + 1 )) \
+     esysparticle "$ROOT/bench/esys_bench.py" --nx "$1" --ny "$1" --threads "$2" --steps "$3" 2>/dev/null) | json_line
+}
+
+declare -A BEST  # key "code nx threads" -> best particle_steps_per_s (wall clock)
+declare -A BESTCPU  # the same per CPU second (particles x steps / cpu_seconds)
+declare -A INFO  # key "nx" -> "particles bonds"
+keep_max() {  # array-name key value
+  local -n arr=$1
+  [[ -z "$3" ]] && return 0
+  if [[ -z "${arr[$2]:-}" ]] || python3 -c "import sys; sys.exit(0 if $3 > ${arr[$2]} else 1)"; then arr[$2]=$3; fi
+}
+best_of() {  # key json
+  keep_max BEST "$1" "$(field "$2" particle_steps_per_s)"
+  keep_max BESTCPU "$1" "$(python3 -c 'import json,sys; d=json.loads(sys.argv[1]); c=d.get("cpu_seconds")
+print(d["particles"]*d["steps"]/c if c else "")' "$2")"
+}
+
+CODES="hfdem yade"
+[[ $ESYS == 1 ]] && CODES="$CODES esys"
+for n in $SIZES; do
+  steps=$(python3 -c "print(max(10, round($WORK / ($n * $n))))")
+  for t in $THREADS; do
+    HFDEM_BASE=$(hfdem_json "$n" "$t" 1)
+    for r in $(seq 1 "$REPEATS"); do
+      for code in $CODES; do
+        echo "== $code ${n}x${n} threads $t steps $steps (run $r/$REPEATS, load $(cut -d' ' -f1 /proc/loadavg))" >&2
+        j=$(run_$code "$n" "$t" "$steps")
+        if [[ -z "$j" ]]; then
+          echo "   $code gave no result" >&2
+          continue
+        fi
+        echo "$j" >>"$RAW"
+        best_of "$code $n $t" "$j"
+        [[ $code == hfdem ]] && INFO[$n]="$(field "$j" particles) $(field "$j" bonds)"
+      done
+    done
+  done
+done
+LOAD_AFTER=$(cut -d' ' -f1-3 /proc/loadavg)
+
+fmt() { python3 -c "import sys
+try: print(f'{float(sys.argv[1]):,.0f}')
+except ValueError: print('—')" "${1:-}"; }
+ratio() { python3 -c "import sys
+try: print(f'{float(sys.argv[1]) / float(sys.argv[2]):.2f}')
+except (ValueError, ZeroDivisionError): print('—')" "${1:-}" "${2:-}"; }
+
+echo
+echo "hfdem vs YADE, bench assembly (bonded hexagonal monolayer): particle-steps per second (wall clock), best of $REPEATS;"
+echo "last column: the same ratio from the CPU time of the stepping (less disturbed by other jobs; with 2 threads it compares the total CPU work)"
+echo "date: $DATE; machine: $NPROC cores ($CPU), $MEM; load average before: $LOAD_BEFORE, after: $LOAD_AFTER"
+echo "$HFDEM_VERSION (git $GIT$DIRTY), yade $YADE_VERSION; about $WORK particle-steps per run; raw results: ${RAW#$ROOT/}"
+echo
+if [[ $ESYS == 1 ]]; then
+  echo "| size | particles | bonds | threads | hfdem | yade | esys | hfdem/yade | hfdem/esys | hfdem/yade (CPU time) |"
+  echo "| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |"
+else
+  echo "| size | particles | bonds | threads | hfdem | yade | hfdem/yade | hfdem/yade (CPU time) |"
+  echo "| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: |"
+fi
+for n in $SIZES; do
+  read -r np nb <<<"${INFO[$n]:-? ?}"
+  for t in $THREADS; do
+    h=${BEST["hfdem $n $t"]:-}
+    y=${BEST["yade $n $t"]:-}
+    hc=${BESTCPU["hfdem $n $t"]:-}
+    yc=${BESTCPU["yade $n $t"]:-}
+    if [[ $ESYS == 1 ]]; then
+      e=${BEST["esys $n $t"]:-}
+      echo "| ${n}x${n} | $(fmt "$np") | $(fmt "$nb") | $t | $(fmt "$h") | $(fmt "$y") | $(fmt "$e") | $(ratio "$h" "$y") | $(ratio "$h" "$e") | $(ratio "$hc" "$yc") |"
+    else
+      echo "| ${n}x${n} | $(fmt "$np") | $(fmt "$nb") | $t | $(fmt "$h") | $(fmt "$y") | $(ratio "$h" "$y") | $(ratio "$hc" "$yc") |"
+    fi
+  done
+done
