@@ -184,6 +184,7 @@ void expect_same_outputs(const fs::path& a, const fs::path& b) {
   for (auto* j : {&ja, &jb}) {
     j->erase("wall_seconds");
     j->erase("restarted_from");
+    j->erase("phase_share");  // wall-clock shares
   }
   EXPECT_EQ(ja.dump(), jb.dump());
 }
