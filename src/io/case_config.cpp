@@ -46,6 +46,13 @@ void parse_particles(const CaseNode& n, CaseConfig& c) {
     if (c.dim == Dim::three) n.require_positive("size", pk.size.z);
     pk.solid_fraction = n.number_or("solid_fraction", c.dim == Dim::two ? 0.84 : 0.6);
     n.require_range("solid_fraction", pk.solid_fraction, 0.05, c.dim == Dim::two ? 0.88 : 0.64);
+    // A side thinner than a particle gives no packing, and with the count
+    // limit below it bounds the box's aspect ratio (the neighbour grid
+    // counts its cells in int).
+    const double dmax = 2 * pk.radius * pk.radius_factor[1];
+    if (pk.size.x < dmax || pk.size.y < dmax || (c.dim == Dim::three && pk.size.z < dmax))
+      n.fail_key("size", "each side must hold the largest particle (2 x radius x radius_range high = " +
+                             count_text(dmax) + ")");
     // The count random_dense will place (particles/packing.cpp).
     const double rmean = 0.5 * pk.radius * (pk.radius_factor[0] + pk.radius_factor[1]);
     const bool two = c.dim == Dim::two;

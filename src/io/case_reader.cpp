@@ -5,6 +5,8 @@
 #include <fstream>
 #include <functional>
 #include <map>
+#include <set>
+#include <utility>
 #include <sstream>
 
 namespace hfdem {
@@ -34,13 +36,14 @@ std::string key_text(const std::string& file, const YAML::Node& key, const std::
 
 // YAML wants the keys of a map unique, but yaml-cpp keeps every pair and a
 // lookup finds the first, so a repeated key (a second `time:` further down)
-// would be silently ignored. `budget` bounds the walk: aliases let a short
-// file name a tree of billions of nodes.
+// would be silently ignored. Each collection is checked once: an alias is
+// the node it names (same mark), and re-walking aliases would let a short
+// file ("billion laughs") cost billions of steps.
 void reject_duplicate_keys(const std::string& file, const YAML::Node& n, const std::string& path,
-                           std::size_t& budget) {
-  if (budget == 0)
-    throw InputError("", {file, 0, 0}, "the document holds too many nodes (more than 1e7, counting each use of an alias)");
-  --budget;
+                           std::set<std::pair<int, int>>& done) {
+  if (!n.IsMap() && !n.IsSequence()) return;
+  const YAML::Mark mk = n.Mark();
+  if (!done.insert({mk.line, mk.column}).second) return;
   if (n.IsMap()) {
     std::map<std::string, int> seen;  // key -> line of its first use
     for (auto it = n.begin(); it != n.end(); ++it) {
@@ -52,11 +55,11 @@ void reject_duplicate_keys(const std::string& file, const YAML::Node& n, const s
       if (!fresh)
         throw InputError(kp, m, "duplicate key (first given at line " + std::to_string(pos->second) +
                                     "); a key may appear once in a mapping");
-      reject_duplicate_keys(file, it->second, kp, budget);
+      reject_duplicate_keys(file, it->second, kp, done);
     }
-  } else if (n.IsSequence()) {
+  } else {
     for (std::size_t i = 0; i < n.size(); ++i)
-      reject_duplicate_keys(file, n[i], path + "[" + std::to_string(i) + "]", budget);
+      reject_duplicate_keys(file, n[i], path + "[" + std::to_string(i) + "]", done);
   }
 }
 
@@ -74,8 +77,8 @@ std::shared_ptr<CaseDocument::State> parse(const std::string& text, const std::s
     throw InputError("", {name, 0, 0}, "the case file is empty; expected a YAML mapping of case keys");
   if (!s->doc.IsMap())
     throw InputError("", mark_of(name, s->doc), "expected a YAML mapping of case keys at the top level");
-  std::size_t budget = 10000000;
-  reject_duplicate_keys(name, s->doc, "", budget);
+  std::set<std::pair<int, int>> done;
+  reject_duplicate_keys(name, s->doc, "", done);
   return s;
 }
 }  // namespace

@@ -24,6 +24,6 @@ fractures:
 flow:
   wells: [{position: [7, 7], pressure: 0.005}]
 coupling: {interval: 2}
-time: {steps: 1500}
+time: {steps: 3000}
 output: {interval: 10, maps_at: [50, 150]}
 checkpoint: {interval: 75, keep: 3}

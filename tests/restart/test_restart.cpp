@@ -223,9 +223,9 @@ void kill_restart_and_compare(const std::string& case_file, const std::string& n
 }  // namespace
 
 TEST(Restart, DemWithWallsKilledMidRunContinuesBitForBit) {
-  // Killed after the checkpoint of step 1200 (of ~4000): bonds are
+  // Killed after the checkpoint of step 1000 (of ~4000): bonds are
   // breaking and contacts carry load, so the shear history matters.
-  kill_restart_and_compare(kCases + "/dem_walls.yaml", "dem", 12);
+  kill_restart_and_compare(kCases + "/dem_walls.yaml", "dem", 10);
   // The loading test's curve continues too (it is rebuilt from the checkpoint).
   const fs::path ref = fs::path(HFDEM_BINARY_DIR) / "test_restart_scratch" / "dem_ref";
   EXPECT_GT(slurp(ref / "stress_strain.csv").size(), 1000u);
