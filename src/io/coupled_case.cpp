@@ -1,5 +1,6 @@
 #include "io/coupled_case.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <optional>
@@ -105,10 +106,26 @@ std::unique_ptr<BuiltCase> load_case(const std::string& path) {
   // needs the injection connected to the boundary.
   out->coupling->start(out->sim);
   const auto& rep = out->coupling->solution().report;
-  for (int w : out->coupling->well_nodes())
-    if (!std::isfinite(out->coupling->solution().pressure[static_cast<std::size_t>(w)]))
-      throw InputError("fractures", doc.locate("fractures"),
-                       "the injection well's fracture cluster does not reach a fixed-pressure boundary");
+  // The injection must reach a fixed pressure other than the wells' own
+  // (the outer boundary): otherwise nothing flows and the case is wrong.
+  {
+    const auto& net = out->coupling->network();
+    const auto& bc = out->coupling->boundary();
+    const auto& wells = out->coupling->well_nodes();
+    std::vector<char> outlet(static_cast<std::size_t>(std::max(1, net.cluster_count)), 0);
+    for (std::size_t k = 0; k < net.nodes.size(); ++k)
+      if (bc.is_fixed(k) && std::find(wells.begin(), wells.end(), static_cast<int>(k)) == wells.end() &&
+          net.nodes[k].cluster >= 0)
+        outlet[static_cast<std::size_t>(net.nodes[k].cluster)] = 1;
+    for (int w : wells) {
+      const int cl = net.nodes[static_cast<std::size_t>(w)].cluster;
+      if (cl < 0 || !outlet[static_cast<std::size_t>(cl)] ||
+          !std::isfinite(out->coupling->solution().pressure[static_cast<std::size_t>(w)]))
+        throw InputError("fractures", doc.locate("fractures"),
+                         "the fracture network around the injection point does not reach the fixed-pressure "
+                         "boundary: no fluid can flow (add fractures that reach the domain's sides)");
+    }
+  }
   if (rep.clusters_isolated > 0)
     out->setup.warnings.push_back(std::to_string(rep.clusters_isolated) + " fracture cluster(s) (" +
                                   std::to_string(rep.nodes_isolated) +

@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""usage: read_vtk.py RUN_DIR R_MIN R_MAX
+"""usage: read_vtk.py RUN_DIR R_MIN R_MAX [P_WELL]
 
 Reads an hfdem run's VTK output with VTK's own reader (python3-vtk9) and
 checks it against what hfdem wrote in summary.json. Exit 0 when all agree."""
@@ -8,6 +8,7 @@ import os
 import sys
 import xml.etree.ElementTree as ET
 
+import numpy as np
 import vtk
 from vtk.util.numpy_support import vtk_to_numpy
 
@@ -62,6 +63,28 @@ if tension != int(summary["final"]["bonds_broken_tension"]):
 # the broken-bond count per particle adds up to twice the broken bonds
 if int(vtk_to_numpy(pd.GetArray("broken_bonds")).sum()) != 2 * broken:
     errors.append("broken_bonds per particle does not add up")
+
+# Coupled runs: the network's PolyData against nodes.csv-free facts of the summary.
+if os.path.exists(os.path.join(run, "network.pvd")):
+    nfile, _, _ = last_file("network.pvd")
+    r = vtk.vtkXMLPolyDataReader()
+    r.SetFileName(nfile)
+    r.Update()
+    net = r.GetOutput()
+    if net.GetNumberOfPoints() != summary["flow"]["nodes"]:
+        errors.append(f"network points {net.GetNumberOfPoints()} != nodes {summary['flow']['nodes']}")
+    if net.GetNumberOfLines() != summary["flow"]["segments"]:
+        errors.append(f"network lines {net.GetNumberOfLines()} != segments {summary['flow']['segments']}")
+    for name in ("pressure", "aperture"):
+        if net.GetPointData().GetArray(name) is None:
+            errors.append(f"network point array {name} missing")
+    if net.GetCellData().GetArray("flow") is None:
+        errors.append("network cell array flow missing")
+    else:
+        p = vtk_to_numpy(net.GetPointData().GetArray("pressure"))
+        # heads between the boundary's 0 and the well's pressure
+        if not (np.nanmin(p) >= -1e-12 and np.nanmax(p) <= float(sys.argv[4]) + 1e-12):
+            errors.append(f"network pressure outside [0, {sys.argv[4]}]: {np.nanmin(p)} .. {np.nanmax(p)}")
 
 if errors:
     print("\n".join(errors))

@@ -111,6 +111,22 @@ TEST(Cli, RunWritesOutputsThatVtkReads) {
   EXPECT_TRUE(WIFEXITED(st) && WEXITSTATUS(st) == 0) << cmd;
 }
 
+TEST(Cli, CoupledRunWritesANetworkThatVtkReads) {
+  fs::path out = scratch("coupled");
+  Result r = run("run " + kDir + "/coupled_small.yaml --out " + out.string() + " --quiet");
+  ASSERT_EQ(r.status, 0) << r.output;
+  for (const char* f : {"network.pvd", "maps/heads_first_step.csv", "maps/heads_final.csv", "maps/bonds_final.csv"})
+    EXPECT_TRUE(fs::exists(out / f)) << f;
+  std::string header = slurp(out / "series.csv").substr(0, 400);
+  for (const char* col : {"mean_aperture_ratio [-]", "permeability_ratio [-]", "injection_rate [d^3/t0]",
+                          "bonds_broken_tension [-]", "bonds_broken_shear [-]", "kinetic_energy [E*d^3]"})
+    EXPECT_NE(header.find(col), std::string::npos) << col;
+  // coupled_small.yaml: radius 0.5 x U(0.94, 1.06), well pressure 0.005
+  std::string cmd = "/usr/bin/python3 " + kDir + "/read_vtk.py " + out.string() + " 0.47 0.53 0.005 2>&1";
+  int st = std::system(cmd.c_str());
+  EXPECT_TRUE(WIFEXITED(st) && WEXITSTATUS(st) == 0) << cmd;
+}
+
 TEST(Cli, ExistingOutputNeedsForce) {
   fs::path out = scratch("exists");
   fs::create_directories(out);

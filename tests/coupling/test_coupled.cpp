@@ -111,6 +111,21 @@ time: {end_time: 150}
   EXPECT_GT(b->coupling->injection_rate(), 0.0);
 }
 
+TEST(Coupled, NetworkThatDoesNotReachTheBoundaryIsRejected) {
+  // One fracture inside the rock, the well on it: no path to a fixed pressure.
+  const std::string text =
+      "name: island\ndimension: 2\nparticles: {packing: hex, nx: 20, ny: 24, radius: 0.5}\n"
+      "fluid: {viscosity: 1, density: 1}\n"
+      "fractures:\n  aperture: 0.5\n  sets:\n    - type: list\n      fractures:\n        - {points: [[5, 10], [15, 10]]}\n"
+      "flow: {wells: [{position: [10, 10], pressure: 1}]}\ntime: {steps: 1}\n";
+  try {
+    load_case(write_case("island", text));
+    FAIL() << "expected an InputError";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("boundary"), std::string::npos) << e.what();
+  }
+}
+
 TEST(Coupled, BadCouplingInputIsRejected) {
   // A coupling interval below 1, an injection point outside the rock.
   EXPECT_THROW(load_case(write_case("bad_interval", block_case(10, 12, "coupling: {interval: 0}\ntime: {steps: 1}\n"))),
