@@ -109,8 +109,14 @@ void parse_flow_only(const std::string& text) {
 
 // Stage 3: `hfdem check` whole, on a temporary copy (load_case takes a path).
 void check_case_file(const std::string& text) {
-  static const std::string path =
-      (std::filesystem::temp_directory_path() / ("hfdem_fuzz_" + std::to_string(::getpid()) + ".yaml")).string();
+  // One file per process (fork mode runs several), removed at exit.
+  struct TempFile {
+    std::string path =
+        (std::filesystem::temp_directory_path() / ("hfdem_fuzz_" + std::to_string(::getpid()) + ".yaml")).string();
+    ~TempFile() { std::remove(path.c_str()); }
+  };
+  static const TempFile tmp;
+  const std::string& path = tmp.path;
   {
     std::ofstream f(path, std::ios::binary | std::ios::trunc);
     f.write(text.data(), static_cast<std::streamsize>(text.size()));

@@ -78,8 +78,9 @@ std::optional<SiQuantity> parse_quantity(const std::string& text, std::string* e
         size_t es = p;
         if (p < rest.size() && rest[p] == '-') ++p;
         while (p < rest.size() && std::isdigit(static_cast<unsigned char>(rest[p]))) ++p;
-        if (es == p || (p == es + 1 && rest[es] == '-')) return fail("bad exponent in '" + text + "'");
+        if (es == p || (p == es + 1 && rest[es] == '-') || p - es > 4) return fail("bad exponent in '" + text + "'");
         e = std::atoi(rest.substr(es, p - es).c_str());
+        if (e > 100 || e < -100) return fail("bad exponent in '" + text + "' (|exponent| <= 100)");
       }
       auto it = unit_table().find(name);
       if (it == unit_table().end()) return fail("unknown unit '" + name + "' in '" + text + "'");

@@ -163,6 +163,9 @@ std::vector<Fracture2D> parse_regular(const CaseNode& n, const DomainBox& domain
   RegularSetSpec s;
   s.angle_deg = n.number("angle");
   s.spacing = positive_length(n, "spacing");
+  const double count = domain.diagonal_xy() / s.spacing;
+  if (!(count <= 1e5))
+    n.fail_key("spacing", "this spacing gives about " + std::to_string(count) + " fractures; the limit is 1e5");
   s.offset = n.number_or("offset", 0.5 * s.spacing, dim::length);
   n.require_nonnegative("offset", s.offset);
   s.aperture = aperture;
@@ -188,7 +191,7 @@ std::vector<Fracture2D> parse_stochastic(const CaseNode& n, const DomainBox& dom
   const DomainBox box = s.region.value_or(domain);
   const double area = box.width() * box.height();
   const double expected = p20 ? s.density * area : s.density * area / mean_length(s.length);
-  if (expected > 2e7) d.fail("this density gives about " + std::to_string(expected) + " fractures; the limit is 2e7");
+  if (expected > 1e6) d.fail("this density gives about " + std::to_string(expected) + " fractures; the limit is 1e6");
   return stochastic_set(s, domain);
 }
 

@@ -32,7 +32,8 @@ void NeighborSearch::build(const Particles& p, PairIndex& out) {
   }
   const double cell = 2 * rmax + skin_;
   int nc[3];
-  for (int d = 0; d < 3; ++d) nc[d] = std::max(1, static_cast<int>(std::floor((hi[d] - lo[d]) / cell)) + 1);
+  // Clamped in double before the cast: a particle flown far away must not overflow int.
+  for (int d = 0; d < 3; ++d) nc[d] = static_cast<int>(std::clamp(std::floor((hi[d] - lo[d]) / cell) + 1, 1.0, 1e6));
   // Guard against a huge sparse grid (e.g. a particle flown far away).
   while (static_cast<double>(nc[0]) * nc[1] * nc[2] > 8.0 * static_cast<double>(n) + 64) {
     for (int d = 0; d < 3; ++d) nc[d] = std::max(1, (nc[d] + 1) / 2);

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 
 #include "contact/micro_params.hpp"
@@ -194,6 +195,12 @@ SetupReport build_simulation(const CaseConfig& case_in, Simulation& sim, const A
     rep.dt = c.time.safety * est.dt_crit;
   }
   sim.integrator.dt = rep.dt;
+  if (c.time.end_time / rep.dt > 1e12) {
+    char msg[160];
+    std::snprintf(msg, sizeof msg, "end_time / dt = %.3g steps; the limit is 1e12 (dt = %.6g)", c.time.end_time / rep.dt,
+                  rep.dt);
+    throw InputError("time.end_time", {}, msg);
+  }
   return rep;
 }
 
