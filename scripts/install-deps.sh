@@ -10,9 +10,10 @@
 #   python3-matplotlib python3-numpy   figures (hfdem plot)
 #   python3-vtk9               reads our VTK files back in the output tests
 #   python3-yaml               scripts/reproduce.py writes case variants
+# Extra package names given as arguments are installed too (install-fuzz-deps.sh).
 set -euo pipefail
 PKGS=(build-essential cmake libyaml-cpp-dev libeigen3-dev libcli11-dev nlohmann-json3-dev
-      libgtest-dev libgmock-dev python3-matplotlib python3-numpy python3-vtk9 python3-yaml)
+      libgtest-dev libgmock-dev python3-matplotlib python3-numpy python3-vtk9 python3-yaml "$@")
 missing=()
 for p in "${PKGS[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

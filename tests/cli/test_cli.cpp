@@ -2,6 +2,8 @@
 // on bad input, outputs readable by VTK, determinism.
 #include <gtest/gtest.h>
 
+#include "../common/test_files.hpp"
+
 #include <sys/wait.h>
 
 #include <array>
@@ -33,19 +35,9 @@ Result run(const std::string& args) {
   return {WIFEXITED(st) ? WEXITSTATUS(st) : -1, out};
 }
 
-std::string slurp(const fs::path& p) {
-  std::ifstream f(p, std::ios::binary);
-  std::stringstream s;
-  s << f.rdbuf();
-  return s.str();
-}
+using hfdem::test_util::slurp;
 
-fs::path scratch(const std::string& name) {
-  fs::path d = fs::path(HFDEM_BINARY_DIR) / "test_cli_scratch" / name;
-  fs::remove_all(d);
-  fs::create_directories(d.parent_path());
-  return d;
-}
+fs::path scratch(const std::string& name) { return hfdem::test_util::scratch("test_cli_scratch", name); }
 }  // namespace
 
 TEST(Cli, MalformedCorpusExitsTwoWithMessageAndWritesNothing) {

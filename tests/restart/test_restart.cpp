@@ -10,6 +10,8 @@
 // state in full precision, so equal files mean a bit-for-bit continuation).
 #include <gtest/gtest.h>
 
+#include "../common/test_files.hpp"
+
 #include <fcntl.h>
 #include <signal.h>
 #include <sys/wait.h>
@@ -35,19 +37,9 @@ namespace {
 const std::string kExe = std::string(HFDEM_BINARY_DIR) + "/hfdem";
 const std::string kCases = HFDEM_RESTART_DIR;
 
-std::string slurp(const fs::path& p) {
-  std::ifstream f(p, std::ios::binary);
-  std::stringstream s;
-  s << f.rdbuf();
-  return s.str();
-}
+using hfdem::test_util::slurp;
 
-fs::path scratch(const std::string& name) {
-  fs::path d = fs::path(HFDEM_BINARY_DIR) / "test_restart_scratch" / name;
-  fs::remove_all(d);
-  fs::create_directories(d.parent_path());
-  return d;
-}
+fs::path scratch(const std::string& name) { return hfdem::test_util::scratch("test_restart_scratch", name); }
 
 struct Result {
   int status = -1;     // exit status, or -1 when killed by a signal
