@@ -191,7 +191,7 @@ int main(int argc, char** argv) {
   auto* check = app.add_subcommand("check", "validate a case (keys, units, time-step stability) without running it");
   check->add_option("case", case_path, "case file (YAML)")->required();
 
-  auto* flow = app.add_subcommand("flow", "steady flow in a fracture network alone (no particles)");
+  auto* flow = app.add_subcommand("flow", "steady or transient flow in a fracture network alone (no particles)");
   flow->add_option("case", case_path, "case file (YAML)")->required();
   flow->add_option("--out", out_dir, "output folder (default: runs/<case name>)");
   flow->add_flag("--force", force, "overwrite an existing output folder");
