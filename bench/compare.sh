@@ -12,8 +12,9 @@
 #                kept (default 3: the machine may be shared, the best of
 #                several runs is the least disturbed one)
 #   --work PS    particle-steps per run (default 1e7): steps = PS / particles
-#   --esys       also ESyS-Particle (Debian package esys-particle 2.3.5), if
-#                bench/esys_bench.py is present and runs
+#   --esys       also ESyS-Particle (Debian package esys-particle 2.3.5,
+#                bench/esys_bench.py; MPI workers instead of threads; up to
+#                200x200)
 #   --out DIR    where the raw JSON lines go (default build/compare)
 #
 # Installs what is missing (yade via apt-get, with sudo when not root),
@@ -82,6 +83,7 @@ CPU=$(grep -m1 'model name' /proc/cpuinfo | sed 's/.*: //')
 NPROC=$(nproc)
 MEM=$(awk '/MemTotal/ {printf "%.1f GiB", $2/1048576}' /proc/meminfo)
 YADE_VERSION=$(dpkg-query -W -f='${Version}' yade 2>/dev/null || echo "?")
+ESYS_VERSION=$(dpkg-query -W -f='${Version}' esys-particle 2>/dev/null || echo "?")
 HFDEM_VERSION=$("$HFDEM" --version 2>/dev/null | head -1)
 GIT=$(git rev-parse --short HEAD 2>/dev/null || echo "?")
 DIRTY=$(git status --porcelain --untracked-files=no 2>/dev/null | grep -q . && echo " (+ uncommitted changes)" || true)
@@ -128,9 +130,16 @@ run_yade() {  # nx threads steps
   (cd "$OUT" && yade -n -x -j "$2" "$ROOT/bench/yade_bench.py" --nx "$1" --ny "$1" --threads "$2" \
      --steps "$3" --warmup 20 2>/dev/null) | json_line
 }
+# ESyS-Particle: MPI, one master plus T workers (slabs along x); the master
+# yields when idle so that it does not take a core from the workers. Set-up
+# creates the particles one by one through the master (~2 ms each), so sizes
+# above 200x200 are skipped.
 run_esys() {  # nx threads steps
   [[ -f "$ROOT/bench/esys_bench.py" ]] || return 0
-  (cd "$OUT" && timeout 3600 mpirun --allow-run-as-root --oversubscribe -np $(( $2 + 1 )) \
+  (( $1 > 200 )) && { echo "   esys skipped above 200x200 (set-up time)" >&2; return 0; }
+  local root=""
+  [[ $(id -u) == 0 ]] && root="--allow-run-as-root"
+  (cd "$OUT" && OMPI_MCA_mpi_yield_when_idle=1 timeout 3600 mpirun $root --oversubscribe -np $(( $2 + 1 )) \
      esysparticle "$ROOT/bench/esys_bench.py" --nx "$1" --ny "$1" --threads "$2" --steps "$3" 2>/dev/null) | json_line
 }
 
@@ -182,7 +191,9 @@ echo
 echo "hfdem vs YADE, bench assembly (bonded hexagonal monolayer): particle-steps per second (wall clock), best of $REPEATS;"
 echo "last column: the same ratio from the CPU time of the stepping (less disturbed by other jobs; with 2 threads it compares the total CPU work)"
 echo "date: $DATE; machine: $NPROC cores ($CPU), $MEM; load average before: $LOAD_BEFORE, after: $LOAD_AFTER"
-echo "$HFDEM_VERSION (git $GIT$DIRTY), yade $YADE_VERSION; about $WORK particle-steps per run; raw results: ${RAW#$ROOT/}"
+ESYS_NOTE=""
+[[ $ESYS == 1 ]] && ESYS_NOTE=", esys-particle $ESYS_VERSION (threads = MPI workers)"
+echo "$HFDEM_VERSION (git $GIT$DIRTY), yade $YADE_VERSION$ESYS_NOTE; about $WORK particle-steps per run; raw results: ${RAW#$ROOT/}"
 echo
 if [[ $ESYS == 1 ]]; then
   echo "| size | particles | bonds | threads | hfdem | yade | esys | hfdem/yade | hfdem/esys | hfdem/yade (CPU time) |"
