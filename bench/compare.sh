@@ -162,11 +162,11 @@ CODES="hfdem yade"
 for n in $SIZES; do
   steps=$(python3 -c "print(max(10, round($WORK / ($n * $n))))")
   for t in $THREADS; do
-    HFDEM_BASE=$(hfdem_json "$n" "$t" 1)
+    HFDEM_BASE=$(hfdem_json "$n" "$t" 1 || true)
     for r in $(seq 1 "$REPEATS"); do
       for code in $CODES; do
         echo "== $code ${n}x${n} threads $t steps $steps (run $r/$REPEATS, load $(cut -d' ' -f1 /proc/loadavg))" >&2
-        j=$(run_$code "$n" "$t" "$steps")
+        j=$(run_$code "$n" "$t" "$steps" || true)
         if [[ -z "$j" ]]; then
           echo "   $code gave no result" >&2
           continue

@@ -134,8 +134,9 @@ for _ in range(args.steps):
     step()
 secs = time.perf_counter() - t0
 
-# Sanity check (outside the timing): positions finite, no particle moved more
-# than a tenth of a diameter, the platen moved by v t.
+# Sanity check (outside the timing): positions finite and no particle gone
+# further than 2 diameters (gravity sags a tall monolayer by up to ~0.1 at
+# rest, a blow-up sends particles far away); the platen moved by v t.
 plist = sim.getParticleList()
 maxdisp = 0.0
 top_dy = []
@@ -145,7 +146,7 @@ for q in plist:
     maxdisp = max(maxdisp, (d[0] ** 2 + d[1] ** 2 + d[2] ** 2) ** 0.5)
     if q.getTag() == TAG_TOP:
         top_dy.append(d[1])
-if not (maxdisp == maxdisp) or maxdisp > 0.1:
+if not (maxdisp == maxdisp) or maxdisp > 2.0:
     print("esys_bench: unstable run (max displacement %g); lower --safety" % maxdisp, file=sys.stderr)
     sim.exit()
     sys.exit(3)

@@ -41,3 +41,29 @@ inline FlowNetwork random_network(std::uint64_t seed, double density = 0.012) {
 }
 
 }  // namespace hfdem::test
+
+// Case-file helpers for the tests that drive `hfdem flow` in process.
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+namespace flow_case_files {
+// An empty folder under the build tree.
+inline std::filesystem::path scratch(const std::string& group, const std::string& name) {
+  const std::filesystem::path p = std::filesystem::path(HFDEM_BINARY_DIR) / group / name;
+  std::filesystem::remove_all(p);
+  std::filesystem::create_directories(p);
+  return p;
+}
+inline std::string write_case(const std::filesystem::path& dir, const std::string& text) {
+  const std::filesystem::path f = dir / "case.yaml";
+  std::ofstream(f) << text;
+  return f.string();
+}
+inline std::string read_text(const std::filesystem::path& p) {
+  std::ifstream f(p);
+  std::stringstream ss;
+  ss << f.rdbuf();
+  return ss.str();
+}
+}  // namespace flow_case_files

@@ -2,6 +2,8 @@
 // InputErrors for bad input.
 #include <gtest/gtest.h>
 
+#include "flow_test_util.hpp"
+
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -17,25 +19,9 @@ namespace fs = std::filesystem;
 
 namespace {
 
-fs::path scratch(const std::string& name) {
-  const fs::path p = fs::path(HFDEM_BINARY_DIR) / "flow_test_scratch" / name;
-  fs::remove_all(p);
-  fs::create_directories(p);
-  return p;
-}
-
-std::string write_case(const fs::path& dir, const std::string& text) {
-  const fs::path f = dir / "case.yaml";
-  std::ofstream(f) << text;
-  return f.string();
-}
-
-std::string read_text(const fs::path& p) {
-  std::ifstream f(p);
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return ss.str();
-}
+fs::path scratch(const std::string& name) { return flow_case_files::scratch("flow_test_scratch", name); }
+using flow_case_files::read_text;
+using flow_case_files::write_case;
 
 // The InputError of loading and setting up a case, or "" if none.
 InputError expect_input_error(const std::string& text, const std::string& name) {

@@ -648,25 +648,9 @@ TEST(FlowSolverDiagonal, DiagonalMakesAClosedClusterSolvable) {
 namespace {
 namespace fs = std::filesystem;
 
-fs::path scratch(const std::string& name) {
-  const fs::path p = fs::path(HFDEM_BINARY_DIR) / "transient_test_scratch" / name;
-  fs::remove_all(p);
-  fs::create_directories(p);
-  return p;
-}
-
-std::string write_case(const fs::path& dir, const std::string& text) {
-  const fs::path f = dir / "case.yaml";
-  std::ofstream(f) << text;
-  return f.string();
-}
-
-std::string read_text(const fs::path& p) {
-  std::ifstream f(p);
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return ss.str();
-}
+fs::path scratch(const std::string& name) { return flow_case_files::scratch("transient_test_scratch", name); }
+using flow_case_files::read_text;
+using flow_case_files::write_case;
 
 // Rows of a CSV file (header first), split at commas.
 std::vector<std::vector<std::string>> read_csv(const fs::path& p) {
