@@ -13,8 +13,8 @@
 #                several runs is the least disturbed one)
 #   --work PS    particle-steps per run (default 1e7): steps = PS / particles
 #   --esys       also ESyS-Particle (Debian package esys-particle 2.3.5,
-#                bench/esys_bench.py; MPI workers instead of threads; up to
-#                200x200)
+#                bench/esys_bench.py; MPI workers instead of threads; only
+#                up to 100x100: its set-up takes minutes beyond)
 #   --out DIR    where the raw JSON lines go (default build/compare)
 #
 # Installs what is missing (yade via apt-get, with sudo when not root),
@@ -130,13 +130,13 @@ run_yade() {  # nx threads steps
   (cd "$OUT" && yade -n -x -j "$2" "$ROOT/bench/yade_bench.py" --nx "$1" --ny "$1" --threads "$2" \
      --steps "$3" --warmup 20 2>/dev/null) | json_line
 }
-# ESyS-Particle: MPI, one master plus T workers (slabs along x); the master
-# yields when idle so that it does not take a core from the workers. Set-up
-# creates the particles one by one through the master (~2 ms each), so sizes
-# above 200x200 are skipped.
+# ESyS-Particle: MPI, one master plus T workers (slabs along x). Its set-up
+# grows faster than the particle count (createParticle and the bonds go one
+# by one through the master: 11 s for 100x100, 320 s for 200x200 here), so
+# sizes above 100x100 are skipped.
 run_esys() {  # nx threads steps
   [[ -f "$ROOT/bench/esys_bench.py" ]] || return 0
-  (( $1 > 200 )) && { echo "   esys skipped above 200x200 (set-up time)" >&2; return 0; }
+  (( $1 > 100 )) && { echo "   esys skipped above 100x100 (set-up time)" >&2; return 0; }
   local root=""
   [[ $(id -u) == 0 ]] && root="--allow-run-as-root"
   (cd "$OUT" && OMPI_MCA_mpi_yield_when_idle=1 timeout 3600 mpirun $root --oversubscribe -np $(( $2 + 1 )) \
