@@ -7,7 +7,7 @@
 #   bench/compare.sh [--full] [--repeats N] [--work PS] [--threads "1 2"] [--sizes "100 200"] [--esys] [--out DIR]
 #
 #   --full       also 400x400 and 1000x1000 (1,000,000 particles: YADE needs
-#                a few GB and several minutes of set-up there)
+#                ~6 GB and ~1.5 minutes of set-up there)
 #   --repeats N  runs of each code per size and thread count; the best is
 #                kept (default 3: the machine may be shared, the best of
 #                several runs is the least disturbed one)

@@ -10,8 +10,9 @@
 #   - a hexagonal monolayer of nx x ny rotational spheres (RotSphere) in the
 #     x-y plane, lattice spacing 2 x 0.53, rho = 1; radii all 0.53 (touching)
 #     by default, not 0.5 x U(0.94, 1.06) as in hfdem and YADE: ESyS's bond
-#     rests at the sum of the radii, so perturbed radii on the lattice would
-#     pre-stress every bond (--perturb does that; the cost per step is the
+#     rests at the sum of the radii (observed: with perturbed radii the
+#     lattice contracts, up to 0.5 in 300 steps at any dt), so perturbed
+#     radii on the lattice pre-stress every bond (--perturb does that; the cost per step is the
 #     same, the lattice, bonds and neighbour lists are identical);
 #   - every nearest-neighbour pair bonded: RotBondPrms (normal, shear,
 #     torsion and bending springs, scaled by the particle sizes from moduli
