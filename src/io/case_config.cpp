@@ -255,27 +255,4 @@ CaseConfig parse_case(CaseDocument& doc) {
   return c;
 }
 
-CaseConfig load_case_file(const std::string& path) {
-  CaseDocument doc = CaseDocument::from_file(path);
-  CaseConfig c = parse_case(doc);
-  doc.reject_unknown_keys();
-  return c;
-}
-
-SetupReport load_and_build(const std::string& path, CaseConfig& c, Simulation& sim) {
-  CaseDocument doc = CaseDocument::from_file(path);
-  c = parse_case(doc);
-  doc.reject_unknown_keys();
-  try {
-    return build_simulation(c, sim);
-  } catch (const InputError& e) {
-    if (e.mark().line > 0) throw;
-    SourceMark m = doc.locate(e.key_path());
-    std::string msg = e.what();
-    std::string prefix = "'" + e.key_path() + "': ";
-    auto pos = msg.find(prefix);
-    throw InputError(e.key_path(), m, pos == std::string::npos ? msg : msg.substr(pos + prefix.size()));
-  }
-}
-
 }  // namespace hfdem

@@ -11,14 +11,10 @@ namespace hfdem {
 
 // Parses the DEM part of a case. Keys of other sections (fractures, flow,
 // coupling) are left to their own parsers; call doc.reject_unknown_keys()
-// after all parsers ran.
+// after all parsers ran (load_case in io/coupled_case.hpp does all of it).
 CaseConfig parse_case(CaseDocument& doc);
 
-// Loads a case file whole: parse, reject unknown keys. Throws InputError.
-CaseConfig load_case_file(const std::string& path);
-
-// Loads a case and builds its simulation; an error found while building
-// (e.g. time step above stability) is reported at its key's line.
-SetupReport load_and_build(const std::string& path, CaseConfig& c, Simulation& sim);
+// The whole case (DEM and coupled sections) is loaded by load_case in
+// io/coupled_case.hpp.
 
 }  // namespace hfdem
