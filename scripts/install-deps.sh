@@ -4,6 +4,7 @@
 #   build-essential cmake      compiler and build system
 #   libyaml-cpp-dev            case-file parser (YAML with line/column marks)
 #   libeigen3-dev              sparse matrices and the flow solver (SimplicialLDLT / CG)
+#   libcgal-dev libmpfr-dev     Delaunay triangulation of the pore lattice (exact predicates need GMP/MPFR)
 #   libcli11-dev               command-line parser of the hfdem app
 #   nlohmann-json3-dev         summary.json and benchmark JSON
 #   libgtest-dev libgmock-dev  test framework (GoogleTest through CTest)
@@ -12,7 +13,7 @@
 #   python3-yaml               scripts/reproduce.py writes case variants
 # Extra package names given as arguments are installed too (install-fuzz-deps.sh).
 set -euo pipefail
-PKGS=(build-essential cmake libyaml-cpp-dev libeigen3-dev libcli11-dev nlohmann-json3-dev
+PKGS=(build-essential cmake libyaml-cpp-dev libeigen3-dev libcgal-dev libmpfr-dev libgmp-dev libcli11-dev nlohmann-json3-dev
       libgtest-dev libgmock-dev python3-matplotlib python3-numpy python3-vtk9 python3-yaml "$@")
 missing=()
 for p in "${PKGS[@]}"; do

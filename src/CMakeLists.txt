@@ -25,7 +25,7 @@ file(GLOB HFDEM_SOURCES CONFIGURE_DEPENDS
   boundary/*.cpp coupling/*.cpp sim/*.cpp io/*.cpp)
 list(FILTER HFDEM_SOURCES EXCLUDE REGEX "io/(case_reader|flow_[^/]*)\\.cpp$")
 add_library(hfdem_lib STATIC ${HFDEM_SOURCES})
-target_link_libraries(hfdem_lib PUBLIC hfdem_flow PRIVATE hfdem_warnings)
+target_link_libraries(hfdem_lib PUBLIC hfdem_flow PRIVATE hfdem_warnings CGAL::CGAL)
 
 file(GLOB HFDEM_APP_SOURCES CONFIGURE_DEPENDS app/*.cpp ${PROJECT_SOURCE_DIR}/bench/bench_*.cpp)
 add_executable(hfdem ${HFDEM_APP_SOURCES})

@@ -41,6 +41,9 @@ std::string describe(const BuiltCase& b) {
     s += " (" + std::to_string(b.setup.bonds_cut) + " cut by " + std::to_string(b.flow.fractures.size()) +
          " fractures), network of " + std::to_string(b.coupling->network().nodes.size()) + " nodes and " +
          std::to_string(b.coupling->network().segments.size()) + " segments";
+  if (b.lattice)
+    s += ", pore lattice of " + std::to_string(b.lattice->lattice().pores.size()) + " pores and " +
+         std::to_string(b.lattice->network().segments.size()) + " pipes";
   return s;
 }
 
@@ -95,6 +98,9 @@ int cmd_run(const std::string& path, std::string out, bool force, bool quiet, co
   CaseIdentity id = case_identity(path);
   std::optional<CheckpointState> ck;
   std::string previous_dir;
+  if (!restart.empty() && built->lattice)
+    throw InputError("lattice_flow", SourceMark{path, 0, 0},
+                     "a lattice-flow run cannot be restarted yet (its checkpoints do not hold the pore pressures)");
   if (!restart.empty()) {
     ck = read_checkpoint(restart, id);
     check_checkpoint_fits(*ck, c, sim, coupling);
@@ -110,7 +116,7 @@ int cmd_run(const std::string& path, std::string out, bool force, bool quiet, co
   for (const auto& w : rep.warnings) con.warn("warning: " + w);
   con.say("hfdem " HFDEM_VERSION ": case '" + c.name + "' (" + path + "), " + describe(*built) +
           ", dt = " + std::to_string(rep.dt) + " (" + c.units + " units)");
-  RunWriter writer(out, c, coupling);
+  RunWriter writer(out, c, coupling, built->lattice.get());
   if (ck) {
     if (ck->hfdem_version != HFDEM_VERSION)
       con.warn("warning: the checkpoint was written by hfdem " + ck->hfdem_version + ", this is " HFDEM_VERSION
@@ -124,7 +130,8 @@ int cmd_run(const std::string& path, std::string out, bool force, bool quiet, co
   if (ck) checkpoints.resume(std::move(*ck));
   ProgressWriter pw(writer, con);
   RunOptions opt;
-  opt.checkpoints = &checkpoints;
+  // Lattice-flow runs write no checkpoints yet (the pore state is not in them).
+  opt.checkpoints = built->lattice ? nullptr : &checkpoints;
   opt.stop = &g_stop_signal;
   RunSummary s;
   {

@@ -32,6 +32,7 @@ inline constexpr Dimension stiffness{0, 1, -2};        // N/m
 inline constexpr Dimension strain_rate{0, 0, -1};
 inline constexpr Dimension flow_rate{3, 0, -1};        // m^3/s (per unit thickness in 2-D: m^2/s)
 inline constexpr Dimension compressibility{1, -1, 2};  // 1/Pa
+inline constexpr Dimension stress_rate{-1, 1, -3};     // Pa/s
 }  // namespace dim
 
 // A quantity parsed from text: value in SI and its dimension.

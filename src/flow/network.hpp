@@ -23,12 +23,19 @@ struct FlowNode {
   std::uint8_t sides = side_none; // BoundarySide flags of the domain sides it lies on
   bool tip = false;               // a dead end: one segment and on no side
   int cluster = -1;               // connected component (topology only)
+  // Fluid volume held at the node itself besides the segments' (a pore of
+  // the conjugate lattice, coupling/lattice_flow.hpp) [volume]; its storage
+  // is c_f x volume (flow/transient.hpp).
+  double volume = 0.0;
 };
 
 struct FlowSegment {
   int a = -1, b = -1;   // end nodes
   double length = 0.0;  // along the fracture (arc length of a polyline piece)
   int fracture = -1;    // index into FractureSet::fractures_2d()
+  // >= 0: the segment's own hydraulic aperture (a pipe of the conjugate
+  // lattice, set by its coupling); < 0: the wedge aperture of its end nodes.
+  double aperture = -1.0;
 };
 
 struct FlowNetwork {
@@ -39,9 +46,11 @@ struct FlowNetwork {
 
   std::size_t node_count() const { return nodes.size(); }
   std::size_t segment_count() const { return segments.size(); }
-  // Hydraulic aperture of segment s: wedge_aperture(e_a, e_b).
+  // Hydraulic aperture of segment s: its own when set, else wedge_aperture(e_a, e_b).
   double segment_aperture(std::size_t s) const {
-    return wedge_aperture(nodes[segments[s].a].aperture, nodes[segments[s].b].aperture);
+    const FlowSegment& g = segments[s];
+    if (g.aperture >= 0) return g.aperture;
+    return wedge_aperture(nodes[g.a].aperture, nodes[g.b].aperture);
   }
 };
 

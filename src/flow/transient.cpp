@@ -26,6 +26,7 @@ void node_storage(const FlowNetwork& net, double thickness, double compressibili
     out[s.a] += half;
     out[s.b] += half;
   }
+  for (std::size_t i = 0; i < net.nodes.size(); ++i) out[i] += compressibility * net.nodes[i].volume;
 }
 
 const char* well_state_name(WellState s) {

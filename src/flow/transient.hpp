@@ -7,7 +7,9 @@
 //
 //   S_i dp_i/dt + sum_j C_ij (p_i - p_j) = q_i - r_i
 //
-//   S_i = c_f W sum_s (L_s / 2) (e_a + e_b) / 2  (+ wellbore storage of a well at i)
+//   S_i = c_f W sum_s (L_s / 2) (e_a + e_b) / 2 + c_f V_i  (+ wellbore storage of a well at i)
+//
+// (V_i = FlowNode::volume, a lattice pore's own volume; 0 in a fracture network)
 //
 // C_ij the cubic-law conductance of segment (i, j) (eq. 20), q_i the source
 // (+ injection), r_i = dV_i/dt the rate at which the pore volume around i
@@ -41,7 +43,8 @@
 
 namespace hfdem {
 
-// S_i = c_f W sum_s (L_s/2) (e_a + e_b)/2 over the segments s at node i, from
+// S_i = c_f W sum_s (L_s/2) (e_a + e_b)/2 over the segments s at node i, plus
+// c_f FlowNode::volume, from
 // the current node apertures. `out` is resized to the node count.
 void node_storage(const FlowNetwork& net, double thickness, double compressibility, std::vector<double>& out);
 

@@ -3,7 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <functional>
 #include <optional>
+#include <stdexcept>
 
 #include "core/error.hpp"
 
@@ -37,6 +39,28 @@ CouplingConfig parse_coupling(const CaseNode& n) {
   throw InputError(e.key_path(), m, pos == std::string::npos ? msg : msg.substr(pos + prefix.size()));
 }
 
+void build_lattice(BuiltCase& b, const CaseDocument& doc, bool has_fractures) {
+  LatticeFlowConfig cfg = b.lattice_config.flow;
+  std::function<bool(const Vec3&, const Vec3&)> natural;
+  if (has_fractures) {
+    const FractureSet& fs = b.flow.fractures;
+    if (!b.lattice_config.fracture_aperture_given) {
+      double sum = 0;
+      for (const auto& f : fs.fractures_2d()) sum += f.aperture;
+      cfg.fracture_aperture = fs.fractures_2d().empty() ? 0.0 : sum / static_cast<double>(fs.fractures_2d().size());
+    }
+    natural = [&fs](const Vec3& a, const Vec3& c) { return fs.crosses(a, c); };
+  }
+  b.lattice = std::make_unique<LatticeFlow>(cfg, b.flow.fluid, b.sim.walls.thickness, natural,
+                                            make_flow_solver(b.lattice_config.solver));
+  try {
+    b.lattice->start(b.sim);
+  } catch (const std::invalid_argument& e) {
+    throw InputError("lattice_flow", doc.locate("lattice_flow"), e.what());
+  }
+  b.sim.hook = b.lattice.get();
+}
+
 }  // namespace
 
 std::unique_ptr<BuiltCase> load_case(const std::string& path) {
@@ -44,9 +68,23 @@ std::unique_ptr<BuiltCase> load_case(const std::string& path) {
   CaseDocument doc = CaseDocument::from_file(path);
   out->config = parse_case(doc);
   CaseNode root = doc.root();
-  const bool coupled = root.has("fractures");
+  const bool lattice = root.has("lattice_flow");
+  const bool coupled = root.has("fractures") && !lattice;
   std::optional<CaseNode> fractures_node;
-  if (coupled) {
+  if (lattice) {
+    if (out->config.dim != Dim::two) root.fail_key("lattice_flow", "the lattice flow runs in 2-D (dimension: 2)");
+    for (const char* k : {"flow", "coupling"})
+      if (root.has(k))
+        root.fail_key(k, "belongs to the fracture-network flow mode; a case with 'lattice_flow' has its flow "
+                         "settings there");
+    out->flow.case_file = path;
+    out->flow.units = parse_units(root);
+    out->flow.fluid = parse_fluid(root.child("fluid"));
+    out->lattice_config = parse_lattice_flow(root.child("lattice_flow"));
+    if (root.has("fractures")) fractures_node = root.child("fractures");
+    if (auto o = root.optional_child("output"))
+      if (o->has("maps_at")) out->config.output.maps_at = o->numbers("maps_at", dim::time);
+  } else if (coupled) {
     if (out->config.dim != Dim::two)
       root.fail_key("fractures", "the coupled flow model runs in 2-D (dimension: 2)");
     fractures_node = root.child("fractures");
@@ -63,13 +101,13 @@ std::unique_ptr<BuiltCase> load_case(const std::string& path) {
       if (o->has("maps_at")) out->config.output.maps_at = o->numbers("maps_at", dim::time);
   } else {
     for (const char* k : {"fluid", "flow", "coupling"})
-      if (root.has(k)) root.fail_key(k, "needs a 'fractures' section (the flow network)");
+      if (root.has(k)) root.fail_key(k, "needs a 'fractures' section (the flow network) or a 'lattice_flow' section");
   }
   // The fractures need the rock's extent: parse them once the packing is
   // placed, cut the bonds they cross, then let the set-up choose the step.
   const std::string base_dir = std::filesystem::path(path).parent_path().string();
   AfterBonds cut;
-  if (coupled) {
+  if (fractures_node) {
     cut = [&](Simulation& sim) -> std::size_t {
       const auto& p = sim.particles;
       const ParticleBounds bb = particle_bounds(p);
@@ -87,6 +125,10 @@ std::unique_ptr<BuiltCase> load_case(const std::string& path) {
     relocate(e, doc);
   }
   doc.reject_unknown_keys();
+  if (lattice) {
+    build_lattice(*out, doc, fractures_node.has_value());
+    return out;
+  }
   if (!coupled) return out;
 
   const auto& box = out->flow.domain.box;

@@ -1,7 +1,8 @@
 #pragma once
 // A whole case, loaded and built: the DEM, and when the case has a
 // `fractures` section, the fracture network, its flow problem and the
-// two-way coupling. Every key of every section is parsed (and unknown keys
+// two-way coupling; with a `lattice_flow` section, the flow on the lattice
+// conjugate to the bonds instead (coupling/lattice_flow.hpp). Every key of every section is parsed (and unknown keys
 // rejected) before anything is built or written.
 #include <memory>
 #include <string>
@@ -9,6 +10,7 @@
 #include "coupling/coupling.hpp"
 #include "io/case_config.hpp"
 #include "io/flow_case.hpp"
+#include "io/lattice_case.hpp"
 
 namespace hfdem {
 
@@ -20,6 +22,10 @@ struct BuiltCase {
   std::unique_ptr<HydroCoupling> coupling;
   FlowCaseConfig flow;
   CouplingConfig coupling_config;
+  // Present for cases with a `lattice_flow` section (the conjugate-lattice
+  // mode; natural fractures, if any, are in flow.fractures):
+  std::unique_ptr<LatticeFlow> lattice;
+  LatticeCaseConfig lattice_config;
 };
 
 // Throws InputError (with file, line, key path) for anything wrong.

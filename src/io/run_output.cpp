@@ -13,6 +13,7 @@
 
 #include "core/error.hpp"
 #include "coupling/coupling.hpp"
+#include "io/lattice_output.hpp"
 #include "io/flow_output.hpp"
 
 namespace hfdem {
@@ -41,13 +42,22 @@ void prepare_output_dir(const std::string& dir, bool force) {
   fs::create_directories(fs::path(dir) / "vtk");
 }
 
-RunWriter::RunWriter(std::string dir, const CaseConfig& c, const HydroCoupling* coupling)
+RunWriter::RunWriter(std::string dir, const CaseConfig& c, const HydroCoupling* coupling, const LatticeFlow* lattice)
     : dir_(std::move(dir)), case_(c), particles_pvd_(dir_ + "/particles.pvd"), bonds_pvd_(dir_ + "/bonds.pvd"),
-      network_pvd_(dir_ + "/network.pvd"), coupling_(coupling) {
+      network_pvd_(dir_ + "/network.pvd"), lattice_pvd_(dir_ + "/lattice.pvd"), coupling_(coupling),
+      lattice_(lattice) {
   if (coupling_) fs::create_directories(fs::path(dir_) / "maps");
 }
 
 void RunWriter::extra_columns(std::vector<SeriesColumn>& cols) const {
+  if (lattice_) {
+    // Well 0 (the injection); the volume injected by all wells.
+    cols.push_back({"injection_pressure", dim::stress});
+    cols.push_back({"injection_rate", dim::flow_rate});
+    cols.push_back({"injected_volume", Dimension{3, 0, 0}});
+    cols.push_back({"wet_pores", dim::none});
+    cols.push_back({"mass_balance_relative", dim::none});
+  }
   if (!coupling_) return;
   cols.push_back({"mean_aperture_ratio", dim::none});
   cols.push_back({"permeability_ratio", dim::none});
@@ -56,6 +66,13 @@ void RunWriter::extra_columns(std::vector<SeriesColumn>& cols) const {
 }
 
 void RunWriter::extra_values(const Simulation&, std::vector<double>& row) const {
+  if (lattice_) {
+    const bool w = lattice_->well_count() > 0;
+    double vol = 0;
+    for (std::size_t k = 0; k < lattice_->well_count(); ++k) vol += lattice_->well_volume(k);
+    row.insert(row.end(), {w ? lattice_->well_pressure(0) : 0.0, w ? lattice_->well_rate(0) : 0.0, vol,
+                           static_cast<double>(lattice_->wet_pores()), lattice_->worst_balance()});
+  }
   if (!coupling_) return;
   const auto& sol = coupling_->solution();
   row.insert(row.end(), {sol.ratios.mean_aperture, sol.ratios.permeability, coupling_->injection_rate(),
@@ -243,6 +260,13 @@ void RunWriter::snapshot(const Simulation& sim) {
     write_file_atomic(dir_ + "/" + nf, o.str());
     network_pvd_.add(sim.time, nf);
   }
+  if (lattice_) {
+    std::string lf = std::string("vtk/lattice_") + name + ".vtp";
+    std::ostringstream o;
+    write_lattice_vtp(o, *lattice_, sim);
+    write_file_atomic(dir_ + "/" + lf, o.str());
+    lattice_pvd_.add(sim.time, lf);
+  }
 }
 
 void RunWriter::finish(const Simulation& sim, const RunSummary& s, const SetupReport& setup) {
@@ -274,6 +298,27 @@ void RunWriter::finish(const Simulation& sim, const RunSummary& s, const SetupRe
   if (!s.results.empty()) j["results"] = res;
   j["warnings"] = setup.warnings;
   j["bonds_cut_by_fractures"] = setup.bonds_cut;
+  if (lattice_) {
+    nlohmann::json f;
+    f["mode"] = "lattice";
+    f["pores"] = lattice_->lattice().pores.size();
+    f["edges"] = lattice_->lattice().edges.size();
+    f["nodes"] = lattice_->network().nodes.size();
+    f["pipes"] = lattice_->network().segments.size();
+    f["solves"] = lattice_->solves();
+    f["wet_pores"] = lattice_->wet_pores();
+    f["worst_mass_balance_relative"] = lattice_->worst_balance();
+    nlohmann::json wells = nlohmann::json::array();
+    for (std::size_t k = 0; k < lattice_->well_count(); ++k)
+      wells.push_back({{"pores", lattice_->well_pores(k)},
+                       {"pressure", lattice_->well_pressure(k)},
+                       {"rate", lattice_->well_rate(k)},
+                       {"injected_volume", lattice_->well_volume(k)},
+                       {"peak_pressure", lattice_->well_peak_pressure(k)},
+                       {"peak_time", lattice_->well_peak_time(k)}});
+    f["wells"] = wells;
+    j["flow"] = f;
+  }
   if (coupling_) {
     const auto& sol = coupling_->solution();
     nlohmann::json f;

@@ -6,6 +6,8 @@
 //   summary.json      final values, test results, case name, seed, wall time
 //   network.pvd + vtk/network_*.vtp, maps/*.csv   coupled runs: the network
 //                     (heads, apertures, flows) and the paper's figure data
+//   lattice.pvd + vtk/lattice_*.vtp   lattice-flow runs: pores (pressure, wet =
+//                     the fluid front) and cracks (apertures); io/lattice_output.hpp
 //   case.resolved.yaml the case with every default filled in
 //   hfdem.log         what was printed
 #include <cstdint>
@@ -26,11 +28,14 @@ std::string unit_label(const Dimension& d, const std::string& system);
 void prepare_output_dir(const std::string& dir, bool force);
 
 class HydroCoupling;
+class LatticeFlow;
 
 class RunWriter : public RunObserver {
  public:
-  // coupling may be null (a DEM-only run).
-  RunWriter(std::string dir, const CaseConfig& c, const HydroCoupling* coupling = nullptr);
+  // coupling may be null (a DEM-only run); lattice: the conjugate-lattice
+  // flow of a `lattice_flow` case (then coupling is null).
+  RunWriter(std::string dir, const CaseConfig& c, const HydroCoupling* coupling = nullptr,
+            const LatticeFlow* lattice = nullptr);
   void begin(const Simulation&, const std::vector<SeriesColumn>&) override;
   void sample(const Simulation&, const std::vector<double>& row) override;
   void snapshot(const Simulation&) override;
@@ -64,9 +69,10 @@ class RunWriter : public RunObserver {
   std::string dir_;
   const CaseConfig& case_;
   std::ofstream series_;
-  PvdCollection particles_pvd_, bonds_pvd_, network_pvd_;
+  PvdCollection particles_pvd_, bonds_pvd_, network_pvd_, lattice_pvd_;
   int snapshot_count_ = 0;
   const HydroCoupling* coupling_;
+  const LatticeFlow* lattice_;
   bool heads_first_written_ = false;
   std::size_t maps_written_ = 0;
   std::vector<double> snapshot_times_;

@@ -1,0 +1,392 @@
+#include "coupling/lattice_flow.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+#include <unordered_map>
+
+#include "core/error.hpp"
+
+namespace hfdem {
+
+namespace {
+
+enum EdgeKind : std::uint8_t { never_bonded = 0, intact_bond = 1, broken_bond = 2, natural_fracture = 3 };
+
+std::uint64_t pair_key(std::int64_t a, std::int64_t b) {
+  if (a > b) std::swap(a, b);
+  return (static_cast<std::uint64_t>(a) << 32) | static_cast<std::uint64_t>(b);
+}
+
+bool inside_triangle(const Vec3& q, const Vec3& a, const Vec3& b, const Vec3& c) {
+  auto side = [&](const Vec3& u, const Vec3& v) { return (v.x - u.x) * (q.y - u.y) - (v.y - u.y) * (q.x - u.x); };
+  const double s1 = side(a, b), s2 = side(b, c), s3 = side(c, a);
+  return (s1 >= 0 && s2 >= 0 && s3 >= 0) || (s1 <= 0 && s2 <= 0 && s3 <= 0);
+}
+
+}  // namespace
+
+LatticeFlow::LatticeFlow(LatticeFlowConfig cfg, FluidProperties fluid, double thickness,
+                         std::function<bool(const Vec3&, const Vec3&)> natural, std::unique_ptr<FlowSolver> solver)
+    : cfg_(std::move(cfg)), fluid_(fluid), law_{fluid.viscosity, thickness}, natural_(std::move(natural)),
+      solver_(std::move(solver)) {
+  auto bad = [](const std::string& m) { throw std::invalid_argument(m); };
+  if (!(cfg_.residual_aperture >= 0)) bad("the residual aperture must be >= 0");
+  if (!(cfg_.fracture_aperture >= 0)) bad("the fracture aperture must be >= 0");
+  if (!(cfg_.max_aperture > 0)) bad("the maximum aperture must be > 0");
+  if (!(cfg_.compressibility >= 0)) bad("the fluid compressibility must be >= 0");
+  if (cfg_.interval < 1) bad("the flow interval must be >= 1");
+  if (!(fluid.viscosity > 0)) bad("the fluid viscosity must be > 0");
+  if (cfg_.wells.empty() && !cfg_.drained) bad("a lattice flow needs a well or drained sides");
+  for (const auto& w : cfg_.wells)
+    if (w.control == TransientWellControl::rate && cfg_.compressibility == 0 && !cfg_.drained)
+      bad("a rate-controlled well in a sealed lattice needs storage: give the fluid a compressibility > 0");
+  if (!solver_) solver_ = make_flow_solver("ldlt");
+}
+
+void LatticeFlow::refresh_index(const Simulation& sim) {
+  const auto& p = sim.particles;
+  std::int64_t top = 0;
+  for (std::int64_t id : p.id) top = std::max(top, id);
+  index_of_id_.assign(static_cast<std::size_t>(top + 1), 0);
+  for (std::size_t i = 0; i < p.size(); ++i) index_of_id_[static_cast<std::size_t>(p.id[i])] = i;
+}
+
+double LatticeFlow::well_target_pressure(std::size_t w, double t) const {
+  const auto& wl = cfg_.wells[w];
+  return wl.pressure + wl.pressure_rate * t;
+}
+
+void LatticeFlow::start(Simulation& sim) {
+  const Particles& p = sim.particles;
+  if (p.dim != Dim::two) throw std::invalid_argument("the lattice flow runs in 2-D");
+  refresh_index(sim);
+  lattice_ = build_pore_lattice(p);
+  auto X = [&](std::int64_t id) -> const Vec3& { return p.x[index_of_id_[static_cast<std::size_t>(id)]]; };
+  auto R = [&](std::int64_t id) { return p.radius[index_of_id_[static_cast<std::size_t>(id)]]; };
+
+  // Pipes: which particle pairs are bonded, which cross natural fractures.
+  std::unordered_map<std::uint64_t, std::int64_t> bond_of;
+  bond_of.reserve(sim.bonds.size() * 2);
+  for (std::size_t k = 0; k < sim.bonds.size(); ++k)
+    bond_of[pair_key(p.id[sim.bonds.i[k]], p.id[sim.bonds.j[k]])] = static_cast<std::int64_t>(k);
+  const std::size_t ne = lattice_.edges.size();
+  edge_bond_.assign(ne, -1);
+  kind_.assign(ne, never_bonded);
+  gap0_.assign(ne, 0.0);
+  gap_.assign(ne, 0.0);
+  aperture_.assign(ne, 0.0);
+  for (std::size_t e = 0; e < ne; ++e) {
+    const auto& ed = lattice_.edges[e];
+    auto it = bond_of.find(pair_key(ed.a, ed.b));
+    if (it != bond_of.end()) {
+      edge_bond_[e] = it->second;
+      kind_[e] = sim.bonds.status[static_cast<std::size_t>(it->second)] == BondStatus::intact ? intact_bond : broken_bond;
+    } else if (natural_ && natural_(X(ed.a), X(ed.b))) {
+      kind_[e] = natural_fracture;
+    }
+    gap0_[e] = std::max(0.0, norm(X(ed.a) - X(ed.b)) - R(ed.a) - R(ed.b));
+  }
+
+  // Pore centroids, wells.
+  const std::size_t np = lattice_.pores.size();
+  std::vector<Vec3> centroid(np);
+  for (std::size_t k = 0; k < np; ++k) {
+    const auto& q = lattice_.pores[k].particle;
+    centroid[k] = (X(q[0]) + X(q[1]) + X(q[2])) * (1.0 / 3.0);
+  }
+  const std::size_t nw = cfg_.wells.size();
+  std::vector<int> well_of(np, -1);
+  well_pores_.assign(nw, 0);
+  for (std::size_t w = 0; w < nw; ++w) {
+    const auto& wl = cfg_.wells[w];
+    for (std::size_t k = 0; k < np; ++k) {
+      const auto& q = lattice_.pores[k].particle;
+      const Vec3 d = centroid[k] - wl.position;
+      const bool in = wl.radius > 0 ? d.x * d.x + d.y * d.y <= wl.radius * wl.radius
+                                    : inside_triangle(wl.position, X(q[0]), X(q[1]), X(q[2]));
+      if (!in) continue;
+      if (well_of[k] >= 0)
+        throw std::invalid_argument("wells " + std::to_string(well_of[k]) + " and " + std::to_string(w) +
+                                    " share a pore");
+      well_of[k] = static_cast<int>(w);
+      ++well_pores_[w];
+      if (wl.radius <= 0) break;
+    }
+    if (well_pores_[w] == 0)
+      throw std::invalid_argument("well " + std::to_string(w) + " lies in no pore of the lattice (outside the rock?)");
+  }
+
+  // Nodes: the wells, then the other pores in order, then the side nodes.
+  net_ = FlowNetwork{};
+  node_of_pore_.assign(np, -1);
+  for (std::size_t w = 0; w < nw; ++w) {
+    FlowNode n;
+    n.position = cfg_.wells[w].position;
+    n.cluster = 0;
+    net_.nodes.push_back(n);
+  }
+  for (std::size_t k = 0; k < np; ++k) {
+    if (well_of[k] >= 0) {
+      node_of_pore_[k] = well_of[k];
+      continue;
+    }
+    node_of_pore_[k] = static_cast<int>(net_.nodes.size());
+    FlowNode n;
+    n.position = centroid[k];
+    net_.nodes.push_back(n);
+  }
+  edge_of_seg_.clear();
+  for (std::size_t e = 0; e < ne; ++e) {
+    const auto& ed = lattice_.edges[e];
+    const int a = node_of_pore_[static_cast<std::size_t>(ed.left)];
+    FlowSegment s;
+    if (ed.right >= 0) {
+      const int b = node_of_pore_[static_cast<std::size_t>(ed.right)];
+      if (a == b) continue;  // inside one well
+      s.a = a;
+      s.b = b;
+      s.length = norm(centroid[static_cast<std::size_t>(ed.left)] - centroid[static_cast<std::size_t>(ed.right)]);
+    } else {
+      if (!cfg_.drained) continue;
+      FlowNode side;
+      side.position = (X(ed.a) + X(ed.b)) * 0.5;
+      side.sides = side_xmin | side_xmax | side_ymin | side_ymax;  // a drained side
+      s.a = a;
+      s.b = static_cast<int>(net_.nodes.size());
+      s.length = norm(centroid[static_cast<std::size_t>(ed.left)] - side.position);
+      net_.nodes.push_back(side);
+    }
+    s.length = std::max(s.length, 1e-6 * norm(X(ed.a) - X(ed.b)));
+    s.aperture = 0.0;
+    net_.segments.push_back(s);
+    edge_of_seg_.push_back(static_cast<int>(e));
+  }
+  label_clusters(net_);
+
+  const std::size_t nn = net_.nodes.size();
+  bc_ = FlowBoundary(nn);
+  for (std::size_t k = 0; k < nn; ++k)
+    if (net_.nodes[k].sides != side_none) bc_.fix(k, cfg_.boundary_pressure);
+  pressure_.assign(nn, cfg_.initial_pressure);
+  for (std::size_t k = 0; k < nn; ++k)
+    if (bc_.is_fixed(k)) pressure_[k] = cfg_.boundary_pressure;
+  pore_volume_.assign(np, 0.0);
+  node_volume_.assign(nn, 0.0);
+  wet_.assign(nn, 0);
+  well_rate_.assign(nw, 0.0);
+  well_volume_.assign(nw, 0.0);
+  well_peak_.assign(nw, cfg_.initial_pressure);
+  well_peak_time_.assign(nw, 0.0);
+
+  update_geometry(sim);
+  node_volume_prev_ = node_volume_;
+  mark_wet();
+  last_time_ = sim.time;
+  t0_ = sim.time;
+  steps_since_ = 0;
+  if (cfg_.compressibility > 0) {
+    std::vector<TransientWell> tw(nw);
+    for (std::size_t w = 0; w < nw; ++w) {
+      const auto& wl = cfg_.wells[w];
+      tw[w].node = static_cast<int>(w);
+      tw[w].control = wl.control;
+      tw[w].rate = wl.rate;
+      tw[w].pressure = well_target_pressure(w, 0.0);
+      tw[w].pressure_limit = wl.pressure_limit;
+      tw[w].shut_in_time = wl.shut_in_time;
+    }
+    transient_ = std::make_unique<TransientFlow>(net_, bc_, std::move(tw), law_,
+                                                 TransientOptions{cfg_.compressibility, 1.0}, std::move(solver_),
+                                                 pressure_);
+  } else {
+    solve(0.0);
+  }
+  apply_forces(sim);
+}
+
+void LatticeFlow::update_geometry(const Simulation& sim) {
+  const Particles& p = sim.particles;
+  auto I = [&](std::int64_t id) { return index_of_id_[static_cast<std::size_t>(id)]; };
+  bool remap = false;
+  for (std::size_t e = 0; e < lattice_.edges.size(); ++e) {
+    const auto& ed = lattice_.edges[e];
+    const std::size_t a = I(ed.a), b = I(ed.b);
+    const double g = norm(p.x[a] - p.x[b]) - p.radius[a] - p.radius[b];
+    gap_[e] = g;
+    if (kind_[e] == intact_bond) {
+      const auto k = static_cast<std::size_t>(edge_bond_[e]);
+      if (k >= sim.bonds.size() || pair_key(p.id[sim.bonds.i[k]], p.id[sim.bonds.j[k]]) != pair_key(ed.a, ed.b)) {
+        remap = true;  // the bonds were reordered: find them again below
+      } else if (sim.bonds.status[k] != BondStatus::intact) {
+        kind_[e] = broken_bond;
+      }
+    }
+    double ap = 0;
+    switch (kind_[e]) {
+      case intact_bond: ap = cfg_.residual_aperture; break;
+      case broken_bond: ap = cfg_.residual_aperture + std::max(0.0, g); break;
+      case natural_fracture: ap = cfg_.fracture_aperture + std::max(0.0, g); break;
+      default: ap = cfg_.residual_aperture + std::max(0.0, g - gap0_[e]); break;
+    }
+    aperture_[e] = std::min(ap, cfg_.max_aperture);
+  }
+  if (remap) {
+    std::unordered_map<std::uint64_t, std::int64_t> bond_of;
+    for (std::size_t k = 0; k < sim.bonds.size(); ++k)
+      bond_of[pair_key(p.id[sim.bonds.i[k]], p.id[sim.bonds.j[k]])] = static_cast<std::int64_t>(k);
+    for (std::size_t e = 0; e < lattice_.edges.size(); ++e)
+      if (kind_[e] == intact_bond) edge_bond_[e] = bond_of.at(pair_key(lattice_.edges[e].a, lattice_.edges[e].b));
+    update_geometry(sim);
+    return;
+  }
+  for (std::size_t s = 0; s < net_.segments.size(); ++s)
+    net_.segments[s].aperture = aperture_[static_cast<std::size_t>(edge_of_seg_[s])];
+  std::fill(node_volume_.begin(), node_volume_.end(), 0.0);
+  for (std::size_t k = 0; k < lattice_.pores.size(); ++k) {
+    const auto& q = lattice_.pores[k].particle;
+    const std::size_t a = I(q[0]), b = I(q[1]), c = I(q[2]);
+    pore_volume_[k] = law_.thickness * pore_area(p.x[a], p.radius[a], p.x[b], p.radius[b], p.x[c], p.radius[c]);
+    node_volume_[static_cast<std::size_t>(node_of_pore_[k])] += pore_volume_[k];
+  }
+}
+
+void LatticeFlow::mark_wet() {
+  const std::size_t nn = net_.nodes.size();
+  std::fill(wet_.begin(), wet_.end(), 0);
+  // Adjacency of the open pipes.
+  std::vector<int> start(nn + 1, 0), adj;
+  for (const auto& s : net_.segments)
+    if (s.aperture > 0) {
+      ++start[static_cast<std::size_t>(s.a) + 1];
+      ++start[static_cast<std::size_t>(s.b) + 1];
+    }
+  for (std::size_t k = 0; k < nn; ++k) start[k + 1] += start[k];
+  adj.resize(static_cast<std::size_t>(start[nn]));
+  std::vector<int> fill(start.begin(), start.end() - 1);
+  for (const auto& s : net_.segments)
+    if (s.aperture > 0) {
+      adj[static_cast<std::size_t>(fill[static_cast<std::size_t>(s.a)]++)] = s.b;
+      adj[static_cast<std::size_t>(fill[static_cast<std::size_t>(s.b)]++)] = s.a;
+    }
+  std::vector<int> stack;
+  for (std::size_t k = 0; k < nn; ++k)
+    if (k < cfg_.wells.size() || bc_.is_fixed(k)) {
+      wet_[k] = 1;
+      stack.push_back(static_cast<int>(k));
+    }
+  while (!stack.empty()) {
+    const auto k = static_cast<std::size_t>(stack.back());
+    stack.pop_back();
+    for (int j = start[k]; j < start[k + 1]; ++j) {
+      const auto m = static_cast<std::size_t>(adj[static_cast<std::size_t>(j)]);
+      if (!wet_[m]) {
+        wet_[m] = 1;
+        stack.push_back(static_cast<int>(m));
+      }
+    }
+  }
+  for (std::size_t k = 0; k < nn; ++k) net_.nodes[k].volume = wet_[k] ? node_volume_[k] : 0.0;
+}
+
+void LatticeFlow::solve(double dt) {
+  const std::size_t nn = net_.nodes.size();
+  const std::size_t nw = cfg_.wells.size();
+  const double t = last_time_ + dt - t0_;  // since the start of the flow
+  if (transient_) {
+    std::vector<double> rate(nn, 0.0);
+    for (std::size_t k = 0; k < nn; ++k)
+      if (wet_[k]) rate[k] = (node_volume_[k] - node_volume_prev_[k]) / dt;
+    transient_->set_pore_volume_rate(rate);
+    for (std::size_t w = 0; w < nw; ++w)
+      if (cfg_.wells[w].control == TransientWellControl::pressure && cfg_.wells[w].pressure_rate != 0) {
+        TransientWell tw = transient_->wells()[w];
+        tw.pressure = well_target_pressure(w, t);
+        transient_->set_well(w, tw);
+      }
+    const TransientStepReport rep = transient_->step(dt);
+    if (!rep.solve.converged) throw PhysicsError(-1, -1, "the lattice flow solve did not converge");
+    worst_balance_ = std::max(worst_balance_, rep.balance_relative);
+    for (std::size_t k = 0; k < nn; ++k)
+      pressure_[k] = wet_[k] && std::isfinite(transient_->pressure()[k]) ? transient_->pressure()[k]
+                                                                          : cfg_.initial_pressure;
+    for (std::size_t w = 0; w < nw; ++w) {
+      well_rate_[w] = transient_->well_rate(w);
+      well_volume_[w] = transient_->well_volume(w);
+    }
+  } else {
+    for (std::size_t w = 0; w < nw; ++w) {
+      const auto& wl = cfg_.wells[w];
+      const bool open = t < wl.shut_in_time;
+      if (wl.control == TransientWellControl::pressure) {
+        bc_.pressure[w] = open ? well_target_pressure(w, t) : std::nan("");
+        bc_.source[w] = 0.0;
+      } else {
+        bc_.pressure[w] = std::nan("");
+        bc_.source[w] = open ? wl.rate : 0.0;
+      }
+    }
+    segment_conductances(net_, law_, conductance_);
+    std::vector<double> p = pressure_;
+    const SolveReport rep = solver_->solve(net_, bc_, conductance_, p);
+    if (!rep.converged) throw PhysicsError(-1, -1, "the lattice flow solve did not converge");
+    for (std::size_t k = 0; k < nn; ++k) pressure_[k] = wet_[k] && std::isfinite(p[k]) ? p[k] : cfg_.initial_pressure;
+    for (std::size_t w = 0; w < nw; ++w) {
+      double q = 0;
+      for (std::size_t s = 0; s < net_.segments.size(); ++s) {
+        const auto& g = net_.segments[s];
+        if (g.a == static_cast<int>(w)) q += conductance_[s] * (pressure_[w] - pressure_[static_cast<std::size_t>(g.b)]);
+        else if (g.b == static_cast<int>(w)) q += conductance_[s] * (pressure_[w] - pressure_[static_cast<std::size_t>(g.a)]);
+      }
+      well_rate_[w] = q;
+      well_volume_[w] += q * dt;
+    }
+  }
+  for (std::size_t w = 0; w < nw; ++w)
+    if (pressure_[w] > well_peak_[w]) {
+      well_peak_[w] = pressure_[w];
+      well_peak_time_[w] = t;  // since the start of the flow
+    }
+  node_volume_prev_ = node_volume_;
+  ++solves_;
+}
+
+void LatticeFlow::apply_forces(Simulation& sim) const {
+  Particles& p = sim.particles;
+  std::fill(p.f_ext.begin(), p.f_ext.end(), Vec3{});
+  if (!cfg_.fluid_forces) return;
+  auto I = [&](std::int64_t id) { return index_of_id_[static_cast<std::size_t>(id)]; };
+  for (std::size_t k = 0; k < lattice_.pores.size(); ++k) {
+    const auto n = static_cast<std::size_t>(node_of_pore_[k]);
+    if (!wet_[n]) continue;
+    const double dp = pressure_[n] - cfg_.initial_pressure;
+    if (dp == 0) continue;
+    const auto& q = lattice_.pores[k].particle;
+    const std::size_t a = I(q[0]), b = I(q[1]), c = I(q[2]);
+    const auto f = pore_pressure_forces(p.x[a], p.radius[a], p.x[b], p.radius[b], p.x[c], p.radius[c], dp);
+    p.f_ext[a] += f[0];
+    p.f_ext[b] += f[1];
+    p.f_ext[c] += f[2];
+  }
+}
+
+void LatticeFlow::before_forces(Simulation& sim) {
+  if (++steps_since_ < cfg_.interval) return;
+  steps_since_ = 0;
+  refresh_index(sim);
+  update_geometry(sim);
+  mark_wet();
+  const double dt = sim.time - last_time_;
+  if (dt > 0) solve(dt);
+  last_time_ = sim.time;
+  apply_forces(sim);
+}
+
+std::size_t LatticeFlow::wet_pores() const {
+  std::size_t n = 0;
+  for (std::size_t k = 0; k < lattice_.pores.size(); ++k) n += wet_[static_cast<std::size_t>(node_of_pore_[k])];
+  return n;
+}
+
+}  // namespace hfdem

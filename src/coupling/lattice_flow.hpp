@@ -1,0 +1,154 @@
+#pragma once
+// Flow on the lattice conjugate to the bonds (issue 7; the paper's abstract
+// names the "conjugate lattice"): a flow mode, chosen per case, in which
+// fluid lives in the pores between the particles and flows through the
+// throats between them, so it enters the cracks that the pressure opens.
+//
+//   pores    the triangles of the Delaunay triangulation of the particle
+//            centres (coupling/pore_lattice.hpp); a pore's fluid volume is
+//            its area not covered by the discs times the thickness W
+//   pipes    one per triangle edge between two pores: the throat between
+//            the edge's two particles, cubic law C = e^3 W / (12 mu L), L the
+//            distance between the pores' centroids, with the aperture
+//              intact bond                  e = e_res
+//              broken bond                  e = e_res + max(0, g)
+//              cut by a natural fracture    e = e_frac + max(0, g)
+//              never bonded                 e = e_res + max(0, g - g0)
+//            g = |x_a - x_b| - r_a - r_b the gap now, g0 at the start;
+//            e <= e_max. e_res is the matrix's residual aperture (0: an
+//            impermeable matrix).
+//   wells    the pores whose centroid lies within the well's radius of its
+//            position (radius 0: the pore that contains it) form one node
+//            (a borehole): rate control (with a pressure limit and shut-in),
+//            or pressure control p(t) = p + rate_p t
+//   sides    sealed, or drained: each convex-hull edge joins its pore to a
+//            fixed-pressure node at the edge's midpoint
+//   solve    steady (c_f = 0: the network's heads each flow step, eqs. 19-21
+//            on the lattice), or transient (c_f > 0: flow/transient.hpp, with
+//            storage c_f V and the rate of change of the pore volumes as
+//            the particles move; backward Euler), every `interval` steps
+//   forces   the pressure change p - p_init of each wet pore on its three
+//            discs (pore_pressure_forces; per unit thickness, as 2-D DEM
+//            forces are): uniform pressure around a disc gives no net force
+//
+// Only wet pores take part: those joined to a well or a drained side by
+// pipes of positive aperture. A dry pore keeps p_init and exerts nothing; it
+// becomes wet when a pipe to it opens (its fluid then starts at p_init).
+#include <cstdint>
+#include <functional>
+#include <limits>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "coupling/pore_lattice.hpp"
+#include "flow/laws.hpp"
+#include "flow/network.hpp"
+#include "flow/solver.hpp"
+#include "flow/transient.hpp"
+#include "sim/simulation.hpp"
+
+namespace hfdem {
+
+struct LatticeWell {
+  Vec3 position;
+  double radius = 0.0;  // [length]; 0: the pore containing the position
+  TransientWellControl control = TransientWellControl::rate;
+  double rate = 0.0;            // rate control [volume / time] (+ injection)
+  double pressure = 0.0;        // pressure control: p at t = 0 [stress]
+  double pressure_rate = 0.0;   // pressure control: dp/dt [stress / time]
+  double pressure_limit = std::numeric_limits<double>::infinity();  // rate control [stress]
+  double shut_in_time = std::numeric_limits<double>::infinity();    // [time]
+};
+
+struct LatticeFlowConfig {
+  double residual_aperture = 0.0;  // e_res [length], >= 0
+  double fracture_aperture = 0.0;  // e_frac of natural fractures [length], >= 0
+  double max_aperture = std::numeric_limits<double>::infinity();  // [length]
+  bool drained = false;            // sides at boundary_pressure (else sealed)
+  double boundary_pressure = 0.0;  // [stress]
+  double initial_pressure = 0.0;   // p_init [stress]
+  double compressibility = 0.0;    // c_f [1 / stress]; 0: steady
+  std::int64_t interval = 1;       // flow step every this many DEM steps
+  bool fluid_forces = true;
+  std::vector<LatticeWell> wells;
+};
+
+class LatticeFlow : public StepHook {
+ public:
+  // `natural(xa, xb)`: true when the segment between two particle centres
+  // crosses a natural fracture (nullptr: none). Throws std::invalid_argument
+  // for a bad configuration (e.g. a well outside the lattice, rate wells
+  // without compressibility and drained sides).
+  LatticeFlow(LatticeFlowConfig cfg, FluidProperties fluid, double thickness,
+              std::function<bool(const Vec3&, const Vec3&)> natural, std::unique_ptr<FlowSolver> solver);
+
+  // Triangulates the particles, classifies the pipes, solves and applies
+  // the first fluid forces.
+  void start(Simulation& sim);
+  void before_forces(Simulation& sim) override;
+
+  const PoreLattice& lattice() const { return lattice_; }
+  const FlowNetwork& network() const { return net_; }
+  const std::vector<double>& pressure() const { return pressure_; }  // per network node
+  int node_of_pore(std::size_t pore) const { return node_of_pore_[pore]; }
+  bool wet(std::size_t node) const { return wet_[node] != 0; }
+  // The pipe's lattice edge, or -1 for a pipe to a drained side.
+  int edge_of_segment(std::size_t s) const { return edge_of_seg_[s]; }
+  // Edge k: 0 never bonded, 1 intact bond, 2 broken bond, 3 natural fracture.
+  std::uint8_t edge_kind(std::size_t k) const { return kind_[k]; }
+  double edge_aperture(std::size_t k) const { return aperture_[k]; }
+  double edge_gap(std::size_t k) const { return gap_[k]; }
+  double pore_volume(std::size_t pore) const { return pore_volume_[pore]; }
+
+  std::size_t well_count() const { return cfg_.wells.size(); }
+  int well_node(std::size_t w) const { return static_cast<int>(w); }  // wells are nodes 0 .. wells-1
+  std::size_t well_pores(std::size_t w) const { return well_pores_[w]; }
+  double well_pressure(std::size_t w) const { return pressure_[w]; }
+  double well_rate(std::size_t w) const { return well_rate_[w]; }      // over the last flow step
+  double well_volume(std::size_t w) const { return well_volume_[w]; }  // injected since the start
+  double well_peak_pressure(std::size_t w) const { return well_peak_[w]; }
+  double well_peak_time(std::size_t w) const { return well_peak_time_[w]; }  // since start()
+  std::size_t wet_pores() const;
+  std::int64_t solves() const { return solves_; }
+  double worst_balance() const { return worst_balance_; }
+  const LatticeFlowConfig& config() const { return cfg_; }
+
+ private:
+  void refresh_index(const Simulation& sim);
+  void update_geometry(const Simulation& sim);
+  void mark_wet();
+  void solve(double dt);
+  void apply_forces(Simulation& sim) const;
+  double well_target_pressure(std::size_t w, double t) const;
+
+  LatticeFlowConfig cfg_;
+  FluidProperties fluid_;
+  CubicLaw law_;
+  std::function<bool(const Vec3&, const Vec3&)> natural_;
+  std::unique_ptr<FlowSolver> solver_;
+  std::unique_ptr<TransientFlow> transient_;
+
+  PoreLattice lattice_;
+  FlowNetwork net_;
+  FlowBoundary bc_;
+  std::vector<int> node_of_pore_;
+  std::vector<int> edge_of_seg_;
+  std::vector<int> hull_node_;          // per segment to a side: its side node
+  std::vector<std::size_t> well_pores_;
+  std::vector<std::int64_t> edge_bond_;  // bond index of an edge's bond (-1: none)
+  std::vector<std::uint8_t> kind_;
+  std::vector<double> gap0_, gap_, aperture_;
+  std::vector<double> pore_volume_, node_volume_, node_volume_prev_, pore_rate_, conductance_;
+  std::vector<double> pressure_;
+  std::vector<std::uint8_t> wet_;
+  std::vector<std::size_t> index_of_id_;
+  std::vector<double> well_rate_, well_volume_, well_peak_, well_peak_time_;
+  double last_time_ = 0.0;
+  double t0_ = 0.0;  // simulation time at start(): well times count from it
+  std::int64_t steps_since_ = 0;
+  std::int64_t solves_ = 0;
+  double worst_balance_ = 0.0;
+};
+
+}  // namespace hfdem

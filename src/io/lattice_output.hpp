@@ -1,0 +1,19 @@
+#pragma once
+// VTK output of the conjugate-lattice flow (ParaView): one PolyData file with
+// the particle centres as points,
+//   polys  the pores (triangles): pressure, wet (1: reached by the fluid, the
+//          fluid front is its boundary), pore volume, network node
+//   lines  the pipes across broken bonds and natural fractures (the cracks):
+//          aperture (max(gap, 0) + the base aperture), gap, kind
+//          (2 broken bond, 3 natural fracture), broken (1 for new cracks)
+// Cell arrays list the lines first, then the polys (VTK's order).
+#include <ostream>
+
+#include "coupling/lattice_flow.hpp"
+#include "sim/simulation.hpp"
+
+namespace hfdem {
+
+void write_lattice_vtp(std::ostream& os, const LatticeFlow& flow, const Simulation& sim);
+
+}  // namespace hfdem

@@ -1,0 +1,115 @@
+// The conjugate-lattice flow on small assemblies: storage and mass balance
+// of a rate well (closed form), a steady drained lattice, bad input.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+#include <string>
+
+#include "common/test_files.hpp"
+#include "core/error.hpp"
+#include "io/coupled_case.hpp"
+
+namespace hfdem {
+namespace {
+
+std::unique_ptr<BuiltCase> load_text(const std::string& name, const std::string& yaml) {
+  const auto dir = test_util::scratch("lattice_flow", name);
+  std::filesystem::create_directories(dir);
+  const auto path = dir / "case.yaml";
+  std::ofstream(path) << yaml;
+  return load_case(path.string());
+}
+
+std::string lattice_case(const std::string& flow) {
+  return R"(
+name: lattice
+dimension: 2
+units: normalised
+particles: {packing: hex, nx: 20, ny: 20, radius: 0.5, radius_range: [0.998, 0.998]}
+material: {density: 1, modulus: 1, stiffness_ratio: 2.5, bond: {modulus: 1, criterion: none}}
+damping: 0.7
+time: {end_time: 1}
+fluid: {viscosity: 1, density: 1}
+lattice_flow:
+)" + flow;
+}
+
+// A rate well in a sealed lattice with storage, the particles held (no
+// fluid forces, no gravity): every injected volume is stored, so
+//   sum_i c_f V_i (p_i - p_0) = Q t
+// exactly (backward Euler conserves mass to round-off), whatever the
+// pressure distribution; the well's own count of injected volume is Q t.
+TEST(LatticeFlow, RateWellStoresWhatItInjects) {
+  auto b = load_text("rate", lattice_case(R"(
+  residual_aperture: 0.001
+  compressibility: 0.01
+  fluid_forces: false
+  initial_pressure: 0.5
+  wells: [{position: [10, 9], rate: 1.0e-4}]
+)"));
+  Simulation& sim = b->sim;
+  const LatticeFlow& f = *b->lattice;
+  for (int s = 0; s < 200; ++s) sim.step();
+  const double t = sim.time;
+  double stored = 0;
+  for (std::size_t k = 0; k < f.network().nodes.size(); ++k)
+    stored += 0.01 * f.network().nodes[k].volume * (f.pressure()[k] - 0.5);
+  EXPECT_NEAR(f.well_volume(0), 1e-4 * t, 1e-12 * 1e-4 * t);
+  EXPECT_NEAR(stored, 1e-4 * t, 1e-9 * 1e-4 * t);
+  EXPECT_LT(f.worst_balance(), 1e-10);
+  EXPECT_GT(f.well_pressure(0), 0.5);
+  // All pores are joined by the residual aperture: all wet.
+  EXPECT_EQ(f.wet_pores(), f.lattice().pores.size());
+  for (const Vec3& F : sim.particles.f_ext) EXPECT_EQ(norm(F), 0.0);
+}
+
+// Steady flow from a pressure well to drained sides through the residual
+// apertures: what the well injects leaves through the sides (the solve's
+// mass balance), pressures lie between the side and the well pressure, and
+// an impermeable matrix (residual 0) leaves everything but the well dry.
+TEST(LatticeFlow, SteadyDrainedLatticeBalances) {
+  auto b = load_text("steady", lattice_case(R"(
+  residual_aperture: 0.001
+  sides: drained
+  side_pressure: 0
+  fluid_forces: false
+  wells: [{position: [10, 9], pressure: 1.0}]
+)"));
+  const LatticeFlow& f = *b->lattice;
+  EXPECT_GT(f.well_rate(0), 0);
+  for (std::size_t k = 0; k < f.network().nodes.size(); ++k) {
+    EXPECT_GE(f.pressure()[k], -1e-12);
+    EXPECT_LE(f.pressure()[k], 1.0 + 1e-12);
+  }
+  auto dry = load_text("dry", lattice_case(R"(
+  residual_aperture: 0
+  wells: [{position: [10, 9], pressure: 1.0}]
+)"));
+  EXPECT_EQ(dry->lattice->wet_pores(), 1u);  // the well's own pore
+  // Its pressure pushes the three discs around it apart, nothing else.
+  int pushed = 0;
+  for (const Vec3& F : dry->sim.particles.f_ext) pushed += norm(F) > 0;
+  EXPECT_EQ(pushed, 3);
+}
+
+TEST(LatticeFlow, BadInputNamesTheKey) {
+  auto expect_error = [](const std::string& flow, const std::string& key) {
+    try {
+      load_text("bad", lattice_case(flow));
+      FAIL() << "accepted: " << flow;
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(key), std::string::npos) << e.what();
+      EXPECT_GT(e.mark().line, 0) << e.what();
+    }
+  };
+  expect_error("  wells: [{position: [10, 9], rate: 1.0e-4}]\n", "compressibility");
+  expect_error("  residual_aperture: -1\n  sides: drained\n", "residual_aperture");
+  expect_error("  sides: open\n", "sides");
+  expect_error("  wells: [{position: [10, 9]}]\n", "wells");
+  expect_error("  wells: [{position: [500, 9], pressure: 1}]\n", "lattice_flow");
+  expect_error("  sides: drained\n  interval: 0\n", "interval");
+}
+
+}  // namespace
+}  // namespace hfdem

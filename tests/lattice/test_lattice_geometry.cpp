@@ -1,0 +1,144 @@
+// The pore lattice's geometry against closed forms: the Delaunay pores of a
+// hexagonal lattice, pore areas, and the net force of a pore pressure on the
+// discs around it.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+#include <set>
+
+#include "coupling/pore_lattice.hpp"
+#include "particles/packing.hpp"
+
+namespace hfdem {
+namespace {
+
+constexpr double pi = std::numbers::pi;
+
+Particles hex(int nx, int ny, double r) {
+  Particles p;
+  std::int64_t id = 0;
+  for (const auto& s : hex_lattice(nx, ny, r)) p.add(id++, s.x, s.r, 1.0, 1.0, 0.5);
+  return p;
+}
+
+// Three touching discs of radius r: the pore is the triangle (side 2r,
+// area sqrt(3) r^2) less three 60-degree sectors (pi r^2 / 2 together).
+TEST(PoreLattice, AreaOfThreeTouchingDiscs) {
+  const double r = 0.7;
+  const Vec3 a{0, 0, 0}, b{2 * r, 0, 0}, c{r, std::sqrt(3.0) * r, 0};
+  EXPECT_NEAR(pore_area(a, r, b, r, c, r), (std::sqrt(3.0) - pi / 2) * r * r, 1e-14);
+  // Point discs: the whole triangle.
+  EXPECT_NEAR(pore_area(a, 0, b, 0, c, 0), std::sqrt(3.0) * r * r, 1e-14);
+  // Discs overlapping so much that the sectors exceed the triangle: closed.
+  EXPECT_EQ(pore_area(a, 2 * r, b, 2 * r, c, 2 * r), 0.0);
+}
+
+// Pressure p on the 60-degree arc of a disc of radius r inside the pore:
+// net force p * chord = p * 2 r sin(30 deg) = p r, along the bisector into
+// the disc (away from the pore centre).
+TEST(PoreLattice, ForceOfAPorePressureOnAnArc) {
+  const double r = 0.5, p = 3.0;
+  const Vec3 a{0, 0, 0}, b{2 * r, 0, 0}, c{r, std::sqrt(3.0) * r, 0};
+  const auto f = pore_pressure_forces(a, r, b, r, c, r, p);
+  const Vec3 centroid = (a + b + c) * (1.0 / 3.0);
+  const Vec3 x[3] = {a, b, c};
+  for (int k = 0; k < 3; ++k) {
+    EXPECT_NEAR(norm(f[static_cast<std::size_t>(k)]), p * r, 1e-13);
+    const Vec3 out = (x[k] - centroid) / norm(x[k] - centroid);
+    EXPECT_NEAR(dot(f[static_cast<std::size_t>(k)], out), p * r, 1e-13);  // along the bisector, outward
+  }
+}
+
+// A hexagonal lattice of nx x ny has 2 (nx - 1)(ny - 1) equilateral
+// triangles plus the hull's (along the zig-zag sides); every
+// interior edge is a nearest-neighbour pair and has two pores.
+TEST(PoreLattice, HexLatticeTriangulation) {
+  const int nx = 8, ny = 7;
+  Particles p = hex(nx, ny, 0.5);
+  const PoreLattice lat = build_pore_lattice(p);
+  std::size_t unit = 0;
+  for (const auto& q : lat.pores) {
+    const Vec3& a = p.x[static_cast<std::size_t>(q.particle[0])];
+    const Vec3& b = p.x[static_cast<std::size_t>(q.particle[1])];
+    const Vec3& c = p.x[static_cast<std::size_t>(q.particle[2])];
+    const double area = 0.5 * ((b - a).x * (c - a).y - (b - a).y * (c - a).x);
+    EXPECT_GT(area, 0) << "pores are counter-clockwise";
+    const bool equilateral = std::abs(norm(b - a) - 1) < 1e-9 && std::abs(norm(c - b) - 1) < 1e-9 &&
+                             std::abs(norm(a - c) - 1) < 1e-9;
+    if (equilateral) {
+      EXPECT_NEAR(area, std::sqrt(3.0) / 4, 1e-12);
+      ++unit;
+    }
+  }
+  EXPECT_EQ(unit, static_cast<std::size_t>(2 * (nx - 1) * (ny - 1)));
+  // Euler: edges = points + pores - 1 for a triangulated convex region.
+  EXPECT_EQ(lat.edges.size(), p.size() + lat.pores.size() - 1);
+  std::set<std::pair<std::int64_t, std::int64_t>> seen;
+  for (const auto& e : lat.edges) {
+    EXPECT_LT(e.a, e.b);
+    EXPECT_TRUE(seen.insert({e.a, e.b}).second) << "edge listed twice";
+    EXPECT_GE(e.left, 0);
+    if (e.right >= 0) {
+      EXPECT_LT(e.left, e.right);
+    }
+  }
+  // Every nearest-neighbour pair (the bonds of the lattice) is an edge.
+  std::size_t near = 0;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    for (std::size_t j = i + 1; j < p.size(); ++j)
+      if (std::abs(norm(p.x[i] - p.x[j]) - 1.0) < 1e-9) {
+        ++near;
+        EXPECT_TRUE(seen.count({static_cast<std::int64_t>(i), static_cast<std::int64_t>(j)})) << i << "-" << j;
+      }
+  EXPECT_EQ(near, static_cast<std::size_t>(3 * nx * ny - 2 * nx - 2 * ny + 1));
+}
+
+// The net force of one pressure in all pores on a disc surrounded by pores
+// is zero (the chords close a polygon), in any lattice; and the pores, edges
+// and their order do not depend on the particles' memory order.
+TEST(PoreLattice, UniformPressureGivesNoNetForceAndOrderIsCanonical) {
+  Particles p = hex(9, 9, 0.5);
+  for (std::size_t i = 0; i < p.size(); ++i) {  // jiggle the centres (a general triangulation)
+    p.x[i].x += 0.07 * std::sin(1.7 * static_cast<double>(i));
+    p.x[i].y += 0.07 * std::cos(2.3 * static_cast<double>(i));
+  }
+  const PoreLattice lat = build_pore_lattice(p);
+  std::vector<Vec3> f(p.size());
+  std::vector<int> pores_at(p.size(), 0);
+  for (const auto& q : lat.pores) {
+    const std::size_t a = static_cast<std::size_t>(q.particle[0]), b = static_cast<std::size_t>(q.particle[1]),
+                      c = static_cast<std::size_t>(q.particle[2]);
+    const auto g = pore_pressure_forces(p.x[a], p.radius[a], p.x[b], p.radius[b], p.x[c], p.radius[c], 2.0);
+    f[a] += g[0];
+    f[b] += g[1];
+    f[c] += g[2];
+  }
+  // Interior discs: all their edges have two pores (not on the hull).
+  std::vector<char> hull(p.size(), 0);
+  for (const auto& e : lat.edges)
+    if (e.right < 0) hull[static_cast<std::size_t>(e.a)] = hull[static_cast<std::size_t>(e.b)] = 1;
+  int interior = 0;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (!hull[i]) {
+      ++interior;
+      EXPECT_LT(norm(f[i]), 1e-13) << "disc " << i;
+    }
+  EXPECT_GT(interior, 40);
+
+  // Reverse the memory order (ids kept): the same lattice, in ids.
+  Particles r;
+  for (std::size_t k = p.size(); k-- > 0;) r.add(p.id[k], p.x[k], p.radius[k], 1.0, 1.0, 0.5);
+  const PoreLattice lr = build_pore_lattice(r);
+  ASSERT_EQ(lr.pores.size(), lat.pores.size());
+  ASSERT_EQ(lr.edges.size(), lat.edges.size());
+  for (std::size_t k = 0; k < lat.pores.size(); ++k) EXPECT_EQ(lr.pores[k].particle, lat.pores[k].particle);
+  for (std::size_t k = 0; k < lat.edges.size(); ++k) {
+    EXPECT_EQ(lr.edges[k].a, lat.edges[k].a);
+    EXPECT_EQ(lr.edges[k].left, lat.edges[k].left);
+    EXPECT_EQ(lr.edges[k].right, lat.edges[k].right);
+  }
+}
+
+}  // namespace
+}  // namespace hfdem
