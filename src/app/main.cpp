@@ -53,7 +53,9 @@ int cmd_check(const std::string& path) {
   RunControl rc = plan_run(b->config, b->sim);
   std::cout << path << ": ok. " << describe(*b) << ", dt = " << b->setup.dt << " (critical estimate "
             << b->setup.dt_crit << "), up to " << rc.max_steps << " steps";
-  if (const std::int64_t every = checkpoint_interval(b->config, rc); every > 0)
+  if (b->lattice)
+    std::cout << ", no checkpoints (lattice flow)";
+  else if (const std::int64_t every = checkpoint_interval(b->config, rc); every > 0)
     std::cout << ", a checkpoint every " << every << " steps";
   std::cout << std::endl;
   return 0;

@@ -55,7 +55,7 @@ void LatticeFlow::refresh_index(const Simulation& sim) {
 
 double LatticeFlow::well_target_pressure(std::size_t w, double t) const {
   const auto& wl = cfg_.wells[w];
-  return wl.pressure + wl.pressure_rate * t;
+  return wl.pressure + wl.pressure_rate * std::max(0.0, t - wl.ramp_start);
 }
 
 void LatticeFlow::start(Simulation& sim) {

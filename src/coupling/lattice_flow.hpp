@@ -20,7 +20,7 @@
 //   wells    the pores whose centroid lies within the well's radius of its
 //            position (radius 0: the pore that contains it) form one node
 //            (a borehole): rate control (with a pressure limit and shut-in),
-//            or pressure control p(t) = p + rate_p t
+//            or pressure control p(t) = p + rate_p max(0, t - t_ramp)
 //   sides    sealed, or drained: each convex-hull edge joins its pore to a
 //            fixed-pressure node at the edge's midpoint
 //   solve    steady (c_f = 0: the network's heads each flow step, eqs. 19-21
@@ -56,7 +56,8 @@ struct LatticeWell {
   TransientWellControl control = TransientWellControl::rate;
   double rate = 0.0;            // rate control [volume / time] (+ injection)
   double pressure = 0.0;        // pressure control: p at t = 0 [stress]
-  double pressure_rate = 0.0;   // pressure control: dp/dt [stress / time]
+  double pressure_rate = 0.0;   // pressure control: dp/dt [stress / time] from ramp_start on
+  double ramp_start = 0.0;      // [time]: p = pressure + pressure_rate max(0, t - ramp_start)
   double pressure_limit = std::numeric_limits<double>::infinity();  // rate control [stress]
   double shut_in_time = std::numeric_limits<double>::infinity();    // [time]
 };

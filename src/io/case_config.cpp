@@ -81,6 +81,14 @@ void parse_particles(const CaseNode& n, CaseConfig& c) {
     pk.disc_diameter = n.number("diameter", dim::length);
     n.require_positive("diameter", pk.disc_diameter);
   }
+  if (auto h = n.optional_child("hole")) {
+    if (pk.type == "random") n.fail_key("hole", "a hole is cut from a lattice packing (hex or fcc)");
+    const std::vector<double> hc = h->numbers("centre", dim::length);
+    if (hc.size() != 2 && hc.size() != 3) h->fail_key("centre", "expected [x, y] (or [x, y, z]; the hole is a cylinder along z)");
+    pk.hole_centre = {hc[0], hc[1], 0.0};
+    pk.hole_radius = h->number("radius", dim::length);
+    h->require_positive("radius", pk.hole_radius);
+  }
 }
 
 void parse_material(const CaseNode& n, CaseConfig& c) {

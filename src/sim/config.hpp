@@ -25,6 +25,10 @@ struct PackingConfig {
   double solid_fraction = 0.85; // target for random packing (2-D ~0.85, 3-D ~0.62)
   std::string shape = "box";    // box | disc (a disc/cylinder cut from the packing)
   double disc_diameter = 0;     // [length], for shape = disc
+  // A borehole: particles whose centres lie within hole_radius of
+  // hole_centre (x, y) are left out. 0: none.
+  double hole_radius = 0;       // [length]
+  Vec3 hole_centre{};           // [length]
 };
 
 struct BondConfig {

@@ -41,6 +41,12 @@ std::vector<Sphere> make_packing(const CaseConfig& c, Rng& rng) {
     }
     s = clip_to_disc(s, (lo + hi) * 0.5, 0.5 * pk.disc_diameter);
   }
+  if (pk.hole_radius > 0) {
+    std::erase_if(s, [&](const Sphere& q) {
+      const double dx = q.x.x - pk.hole_centre.x, dy = q.x.y - pk.hole_centre.y;
+      return dx * dx + dy * dy < pk.hole_radius * pk.hole_radius;
+    });
+  }
   for (auto& q : s) q.r = pk.radius * draw(rng, pk.radius_factor);
   return s;
 }
