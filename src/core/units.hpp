@@ -20,6 +20,7 @@ struct Dimension {
 namespace dim {
 inline constexpr Dimension none{0, 0, 0};
 inline constexpr Dimension length{1, 0, 0};
+inline constexpr Dimension volume{3, 0, 0};             // m^3 (per unit thickness in 2-D: m^2)
 inline constexpr Dimension mass{0, 1, 0};
 inline constexpr Dimension time{0, 0, 1};
 inline constexpr Dimension velocity{1, 0, -1};

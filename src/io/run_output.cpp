@@ -28,6 +28,7 @@ std::string unit_label(const Dimension& d, const std::string& system) {
       {dim::stress, "Pa", "E"},          {dim::force, "N", "E*d^2"},
       {{2, 1, -2}, "J", "E*d^3"},        {dim::velocity, "m/s", "d/t0"},
       {dim::density, "kg/m^3", "rho"},   {dim::flow_rate, "m^3/s", "d^3/t0"},
+      {dim::volume, "m^3", "d^3"},
   };
   for (const auto& k : known)
     if (k.d == d) return system == "SI" ? k.si : k.norm;
@@ -54,7 +55,7 @@ void RunWriter::extra_columns(std::vector<SeriesColumn>& cols) const {
     // Well 0 (the injection); the volume injected by all wells.
     cols.push_back({"injection_pressure", dim::stress});
     cols.push_back({"injection_rate", dim::flow_rate});
-    cols.push_back({"injected_volume", Dimension{3, 0, 0}});
+    cols.push_back({"injected_volume", dim::volume});
     cols.push_back({"wet_pores", dim::none});
     cols.push_back({"mass_balance_relative", dim::none});
   }

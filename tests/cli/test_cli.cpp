@@ -138,3 +138,32 @@ TEST(Cli, SameCaseSameSeedBitIdentical) {
   EXPECT_EQ(slurp(a / "series.csv"), slurp(b / "series.csv"));
   EXPECT_EQ(slurp(a / "vtk/particles_000001.vtu"), slurp(b / "vtk/particles_000001.vtu"));
 }
+
+namespace {
+
+// A lattice-flow run end to end: the series gains the injection columns,
+// the pores and cracks go to a VTK file that VTK reads, summary.json has
+// the flow block, and the injected volume is rate x time.
+TEST(Cli, LatticeRunWritesPoresAndCracksThatVtkReads) {
+  fs::path out = scratch("lattice");
+  Result r = run("run " + kDir + "/lattice_small.yaml --out " + out.string() + " --quiet");
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_TRUE(fs::exists(out / "lattice.pvd"));
+  std::string header = slurp(out / "series.csv").substr(0, 600);
+  for (const char* col : {"injection_pressure [E]", "injection_rate [d^3/t0]", "injected_volume [d^3]", "wet_pores [-]"})
+    EXPECT_NE(header.find(col), std::string::npos) << col << " in " << header;
+  auto j = nlohmann::json::parse(slurp(out / "summary.json"));
+  ASSERT_TRUE(j.contains("flow"));
+  EXPECT_EQ(j["flow"]["mode"], "lattice");
+  const double t = j["time"].get<double>();
+  EXPECT_NEAR(j["flow"]["wells"][0]["injected_volume"].get<double>(), 2e-4 * t, 1e-9 * 2e-4 * t);
+  std::string cmd = "/usr/bin/python3 " + kDir + "/read_lattice_vtk.py " + out.string() + " 2>&1";
+  int st = std::system(cmd.c_str());
+  EXPECT_TRUE(WIFEXITED(st) && WEXITSTATUS(st) == 0) << cmd;
+  // A lattice run cannot be restarted yet: a clear error, exit 2.
+  Result rs = run("run " + kDir + "/lattice_small.yaml --restart " + out.string() + "/checkpoints/x.chk --out " +
+                  scratch("lattice_restart").string());
+  EXPECT_EQ(rs.status, 2) << rs.output;
+}
+
+}  // namespace

@@ -93,6 +93,36 @@ TEST(LatticeFlow, SteadyDrainedLatticeBalances) {
   EXPECT_EQ(pushed, 3);
 }
 
+// Transient flow tends to the steady solution: from p_init = 0 with a
+// pressure well and drained sides, the transient pressures after many
+// diffusion times (tau ~ S L^2 / C over the lattice: c_f V / C = 0.04 per
+// pore, x (10 pores)^2 = 4 time units; the run is 1,000 steps of dt ~ 0.17,
+// ~40 tau, so e^-40 is left of the initial difference) equal the steady
+// ones of the same case to round-off of the solve.
+TEST(LatticeFlow, TransientTendsToSteady) {
+  auto make = [](const std::string& name, const std::string& cf) {
+    std::string text = lattice_case(R"(
+  residual_aperture: 0.05
+  sides: drained
+  fluid_forces: false
+  wells: [{position: [10, 9], pressure: 1.0}]
+)" + cf);
+    text.replace(text.find("viscosity: 1,"), 13, "viscosity: 1.0e-3,");
+    return load_text(name, text);
+  };
+  auto steady = make("limit_steady", "");
+  auto tr = make("limit_transient", "  compressibility: 0.01\n");
+  for (int s = 0; s < 1000; ++s) tr->sim.step();
+  double worst = 0, pmax = 0;
+  for (std::size_t k = 0; k < steady->lattice->network().nodes.size(); ++k) {
+    worst = std::max(worst, std::abs(tr->lattice->pressure()[k] - steady->lattice->pressure()[k]));
+    pmax = std::max(pmax, steady->lattice->pressure()[k]);
+  }
+  EXPECT_DOUBLE_EQ(pmax, 1.0);
+  EXPECT_LT(worst, 1e-9);
+  EXPECT_EQ(steady->lattice->wet_pores(), steady->lattice->lattice().pores.size());
+}
+
 TEST(LatticeFlow, BadInputNamesTheKey) {
   auto expect_error = [](const std::string& flow, const std::string& key) {
     try {
