@@ -25,6 +25,17 @@ bool inside_triangle(const Vec3& q, const Vec3& a, const Vec3& b, const Vec3& c)
   return (s1 >= 0 && s2 >= 0 && s3 >= 0) || (s1 <= 0 && s2 <= 0 && s3 <= 0);
 }
 
+bool inside_tetrahedron(const Vec3& q, const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
+  auto vol = [](const Vec3& p0, const Vec3& p1, const Vec3& p2, const Vec3& p3) {
+    return dot(p1 - p0, cross(p2 - p0, p3 - p0));
+  };
+  const double v = vol(a, b, c, d);
+  const double s[4] = {vol(q, b, c, d), vol(a, q, c, d), vol(a, b, q, d), vol(a, b, c, q)};
+  for (double x : s)
+    if (x * v < 0) return false;
+  return true;
+}
+
 }  // namespace
 
 LatticeFlow::LatticeFlow(LatticeFlowConfig cfg, FluidProperties fluid, double thickness,
@@ -60,7 +71,7 @@ double LatticeFlow::well_target_pressure(std::size_t w, double t) const {
 
 void LatticeFlow::start(Simulation& sim) {
   const Particles& p = sim.particles;
-  if (p.dim != Dim::two) throw std::invalid_argument("the lattice flow runs in 2-D");
+  if (p.dim == Dim::three) law_.thickness = 1.0;  // 3-D: real volumes and areas
   refresh_index(sim);
   lattice_ = build_pore_lattice(p);
   auto X = [&](std::int64_t id) -> const Vec3& { return p.x[index_of_id_[static_cast<std::size_t>(id)]]; };
@@ -91,10 +102,13 @@ void LatticeFlow::start(Simulation& sim) {
 
   // Pore centroids, wells.
   const std::size_t np = lattice_.pores.size();
+  const int nc = lattice_.corners();
   std::vector<Vec3> centroid(np);
   for (std::size_t k = 0; k < np; ++k) {
     const auto& q = lattice_.pores[k].particle;
-    centroid[k] = (X(q[0]) + X(q[1]) + X(q[2])) * (1.0 / 3.0);
+    Vec3 c{};
+    for (int v = 0; v < nc; ++v) c += X(q[static_cast<std::size_t>(v)]);
+    centroid[k] = c * (1.0 / nc);
   }
   const std::size_t nw = cfg_.wells.size();
   std::vector<int> well_of(np, -1);
@@ -104,8 +118,9 @@ void LatticeFlow::start(Simulation& sim) {
     for (std::size_t k = 0; k < np; ++k) {
       const auto& q = lattice_.pores[k].particle;
       const Vec3 d = centroid[k] - wl.position;
-      const bool in = wl.radius > 0 ? d.x * d.x + d.y * d.y <= wl.radius * wl.radius
-                                    : inside_triangle(wl.position, X(q[0]), X(q[1]), X(q[2]));
+      const bool in = wl.radius > 0 ? dot(d, d) <= wl.radius * wl.radius
+                      : nc == 3     ? inside_triangle(wl.position, X(q[0]), X(q[1]), X(q[2]))
+                                    : inside_tetrahedron(wl.position, X(q[0]), X(q[1]), X(q[2]), X(q[3]));
       if (!in) continue;
       if (well_of[k] >= 0)
         throw std::invalid_argument("wells " + std::to_string(well_of[k]) + " and " + std::to_string(w) +
@@ -137,31 +152,47 @@ void LatticeFlow::start(Simulation& sim) {
     n.position = centroid[k];
     net_.nodes.push_back(n);
   }
-  edge_of_seg_.clear();
-  for (std::size_t e = 0; e < ne; ++e) {
-    const auto& ed = lattice_.edges[e];
-    const int a = node_of_pore_[static_cast<std::size_t>(ed.left)];
+  throat_of_seg_.clear();
+  for (std::size_t t = 0; t < lattice_.throats.size(); ++t) {
+    const auto& th = lattice_.throats[t];
+    const int a = node_of_pore_[static_cast<std::size_t>(th.left)];
+    // The throat's centre and (3-D) width: the face's centroid and its mean
+    // edge length; the conductance e^3 w / (12 mu L) is stored as a pipe of
+    // length L / w (the law's thickness is 1 in 3-D).
+    Vec3 mid{};
+    double width = 0;
+    int pairs = 0;
+    for (int pr : th.pair) {
+      if (pr < 0) continue;
+      const auto& ed = lattice_.edges[static_cast<std::size_t>(pr)];
+      mid += (X(ed.a) + X(ed.b)) * 0.5;
+      width += norm(X(ed.a) - X(ed.b));
+      ++pairs;
+    }
+    mid = mid * (1.0 / pairs);
+    width /= pairs;
     FlowSegment s;
-    if (ed.right >= 0) {
-      const int b = node_of_pore_[static_cast<std::size_t>(ed.right)];
+    if (th.right >= 0) {
+      const int b = node_of_pore_[static_cast<std::size_t>(th.right)];
       if (a == b) continue;  // inside one well
       s.a = a;
       s.b = b;
-      s.length = norm(centroid[static_cast<std::size_t>(ed.left)] - centroid[static_cast<std::size_t>(ed.right)]);
+      s.length = norm(centroid[static_cast<std::size_t>(th.left)] - centroid[static_cast<std::size_t>(th.right)]);
     } else {
       if (!cfg_.drained) continue;
       FlowNode side;
-      side.position = (X(ed.a) + X(ed.b)) * 0.5;
+      side.position = mid;
       side.sides = side_xmin | side_xmax | side_ymin | side_ymax;  // a drained side
       s.a = a;
       s.b = static_cast<int>(net_.nodes.size());
-      s.length = norm(centroid[static_cast<std::size_t>(ed.left)] - side.position);
+      s.length = norm(centroid[static_cast<std::size_t>(th.left)] - side.position);
       net_.nodes.push_back(side);
     }
-    s.length = std::max(s.length, 1e-6 * norm(X(ed.a) - X(ed.b)));
+    s.length = std::max(s.length, 1e-6 * width);
+    if (nc == 4) s.length /= width;
     s.aperture = 0.0;
     net_.segments.push_back(s);
-    edge_of_seg_.push_back(static_cast<int>(e));
+    throat_of_seg_.push_back(static_cast<int>(t));
   }
   label_clusters(net_);
 
@@ -241,13 +272,24 @@ void LatticeFlow::update_geometry(const Simulation& sim) {
     update_geometry(sim);
     return;
   }
-  for (std::size_t s = 0; s < net_.segments.size(); ++s)
-    net_.segments[s].aperture = aperture_[static_cast<std::size_t>(edge_of_seg_[s])];
+  // A throat is as open as its widest pair (3-D: a face opens when one of
+  // its three pairs does).
+  for (std::size_t s = 0; s < net_.segments.size(); ++s) {
+    double e = 0;
+    for (int pr : lattice_.throats[static_cast<std::size_t>(throat_of_seg_[s])].pair)
+      if (pr >= 0) e = std::max(e, aperture_[static_cast<std::size_t>(pr)]);
+    net_.segments[s].aperture = e;
+  }
   std::fill(node_volume_.begin(), node_volume_.end(), 0.0);
   for (std::size_t k = 0; k < lattice_.pores.size(); ++k) {
     const auto& q = lattice_.pores[k].particle;
     const std::size_t a = I(q[0]), b = I(q[1]), c = I(q[2]);
-    pore_volume_[k] = law_.thickness * pore_area(p.x[a], p.radius[a], p.x[b], p.radius[b], p.x[c], p.radius[c]);
+    if (lattice_.dim == Dim::two) {
+      pore_volume_[k] = law_.thickness * pore_area(p.x[a], p.radius[a], p.x[b], p.radius[b], p.x[c], p.radius[c]);
+    } else {
+      const std::size_t d = I(q[3]);
+      pore_volume_[k] = pore_volume_3d({p.x[a], p.x[b], p.x[c], p.x[d]}, {p.radius[a], p.radius[b], p.radius[c], p.radius[d]});
+    }
     node_volume_[static_cast<std::size_t>(node_of_pore_[k])] += pore_volume_[k];
   }
 }
@@ -364,10 +406,20 @@ void LatticeFlow::apply_forces(Simulation& sim) const {
     if (dp == 0) continue;
     const auto& q = lattice_.pores[k].particle;
     const std::size_t a = I(q[0]), b = I(q[1]), c = I(q[2]);
-    const auto f = pore_pressure_forces(p.x[a], p.radius[a], p.x[b], p.radius[b], p.x[c], p.radius[c], dp);
-    p.f_ext[a] += f[0];
-    p.f_ext[b] += f[1];
-    p.f_ext[c] += f[2];
+    if (lattice_.dim == Dim::two) {
+      const auto f = pore_pressure_forces(p.x[a], p.radius[a], p.x[b], p.radius[b], p.x[c], p.radius[c], dp);
+      p.f_ext[a] += f[0];
+      p.f_ext[b] += f[1];
+      p.f_ext[c] += f[2];
+    } else {
+      const std::size_t d = I(q[3]);
+      const auto f = pore_pressure_forces_3d({p.x[a], p.x[b], p.x[c], p.x[d]},
+                                             {p.radius[a], p.radius[b], p.radius[c], p.radius[d]}, dp);
+      p.f_ext[a] += f[0];
+      p.f_ext[b] += f[1];
+      p.f_ext[c] += f[2];
+      p.f_ext[d] += f[3];
+    }
   }
 }
 

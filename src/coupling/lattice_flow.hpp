@@ -4,9 +4,10 @@
 // fluid lives in the pores between the particles and flows through the
 // throats between them, so it enters the cracks that the pressure opens.
 //
-//   pores    the triangles of the Delaunay triangulation of the particle
-//            centres (coupling/pore_lattice.hpp); a pore's fluid volume is
-//            its area not covered by the discs times the thickness W
+//   pores    the triangles (3-D: tetrahedra) of the Delaunay triangulation of
+//            the particle centres (coupling/pore_lattice.hpp); a pore's fluid
+//            volume is its area not covered by the discs times the thickness
+//            W (3-D: its volume not covered by the spheres)
 //   pipes    one per triangle edge between two pores: the throat between
 //            the edge's two particles, cubic law C = e^3 W / (12 mu L), L the
 //            distance between the pores' centroids, with the aperture
@@ -16,7 +17,9 @@
 //              never bonded                 e = e_res + max(0, g - g0)
 //            g = |x_a - x_b| - r_a - r_b the gap now, g0 at the start;
 //            e <= e_max. e_res is the matrix's residual aperture (0: an
-//            impermeable matrix).
+//            impermeable matrix). In 3-D a pipe crosses a triangular face:
+//            its aperture is the largest of its three pairs', its width w
+//            the face's mean edge length, C = e^3 w / (12 mu L).
 //   wells    the pores whose centroid lies within the well's radius of its
 //            position (radius 0: the pore that contains it) form one node
 //            (a borehole): rate control (with a pressure limit and shut-in),
@@ -94,8 +97,8 @@ class LatticeFlow : public StepHook {
   const std::vector<double>& pressure() const { return pressure_; }  // per network node
   int node_of_pore(std::size_t pore) const { return node_of_pore_[pore]; }
   bool wet(std::size_t node) const { return wet_[node] != 0; }
-  // The pipe's lattice edge, or -1 for a pipe to a drained side.
-  int edge_of_segment(std::size_t s) const { return edge_of_seg_[s]; }
+  // The pipe's throat (PoreLattice::throats; in 2-D the same index as its edge).
+  int throat_of_segment(std::size_t s) const { return throat_of_seg_[s]; }
   // Edge k: 0 never bonded, 1 intact bond, 2 broken bond, 3 natural fracture.
   std::uint8_t edge_kind(std::size_t k) const { return kind_[k]; }
   double edge_aperture(std::size_t k) const { return aperture_[k]; }
@@ -134,8 +137,7 @@ class LatticeFlow : public StepHook {
   FlowNetwork net_;
   FlowBoundary bc_;
   std::vector<int> node_of_pore_;
-  std::vector<int> edge_of_seg_;
-  std::vector<int> hull_node_;          // per segment to a side: its side node
+  std::vector<int> throat_of_seg_;
   std::vector<std::size_t> well_pores_;
   std::vector<std::int64_t> edge_bond_;  // bond index of an edge's bond (-1: none)
   std::vector<std::uint8_t> kind_;

@@ -5,9 +5,13 @@
 #include <map>
 #include <numbers>
 #include <stdexcept>
+#include <unordered_map>
 #include <utility>
 
 #include <CGAL/Delaunay_triangulation_2.h>
+#include <CGAL/Delaunay_triangulation_3.h>
+#include <CGAL/Triangulation_cell_base_with_info_3.h>
+#include <CGAL/Triangulation_vertex_base_with_info_3.h>
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Triangulation_face_base_with_info_2.h>
 #include <CGAL/Triangulation_vertex_base_with_info_2.h>
@@ -21,6 +25,17 @@ using Vb = CGAL::Triangulation_vertex_base_with_info_2<std::size_t, Kernel>;
 using Fb = CGAL::Triangulation_face_base_with_info_2<int, Kernel>;
 using Tds = CGAL::Triangulation_data_structure_2<Vb, Fb>;
 using Delaunay = CGAL::Delaunay_triangulation_2<Kernel, Tds>;
+using Vb3 = CGAL::Triangulation_vertex_base_with_info_3<std::size_t, Kernel>;
+using Cb3 = CGAL::Triangulation_cell_base_with_info_3<int, Kernel>;
+using Tds3 = CGAL::Triangulation_data_structure_3<Vb3, Cb3>;
+using Delaunay3 = CGAL::Delaunay_triangulation_3<Kernel, Tds3>;
+
+std::uint64_t pair_key(std::int64_t a, std::int64_t b) {
+  if (a > b) std::swap(a, b);
+  return (static_cast<std::uint64_t>(a) << 32) | static_cast<std::uint64_t>(b);
+}
+
+PoreLattice build_3d(const Particles& p);
 
 Vec3 unit_or_zero(const Vec3& v) {
   const double n = norm(v);
@@ -37,6 +52,7 @@ double angle_at(const Vec3& a, const Vec3& b, const Vec3& c) {
 }  // namespace
 
 PoreLattice build_pore_lattice(const Particles& p) {
+  if (p.dim == Dim::three) return build_3d(p);
   if (p.size() < 3) throw std::invalid_argument("the pore lattice needs at least three particles");
   std::vector<std::pair<Kernel::Point_2, std::size_t>> pts;
   pts.reserve(p.size());
@@ -65,10 +81,13 @@ PoreLattice build_pore_lattice(const Particles& p) {
   }
   std::sort(keys.begin(), keys.end(), [](const Key& a, const Key& b) { return a.sorted < b.sorted; });
   PoreLattice out;
+  out.dim = Dim::two;
   out.pores.reserve(keys.size());
   for (std::size_t k = 0; k < keys.size(); ++k) {
     keys[k].face->info() = static_cast<int>(k);
-    out.pores.push_back({keys[k].ccw});
+    PoreLattice::Pore q;
+    for (int v = 0; v < 3; ++v) q.particle[static_cast<std::size_t>(v)] = keys[k].ccw[static_cast<std::size_t>(v)];
+    out.pores.push_back(q);
   }
 
   for (auto e = dt.finite_edges_begin(); e != dt.finite_edges_end(); ++e) {
@@ -91,7 +110,148 @@ PoreLattice build_pore_lattice(const Particles& p) {
   }
   std::sort(out.edges.begin(), out.edges.end(),
             [](const PoreLattice::Edge& x, const PoreLattice::Edge& y) { return std::pair(x.a, x.b) < std::pair(y.a, y.b); });
+  out.throats.resize(out.edges.size());
+  for (std::size_t e = 0; e < out.edges.size(); ++e) {
+    out.throats[e].pair[0] = static_cast<int>(e);
+    out.throats[e].left = out.edges[e].left;
+    out.throats[e].right = out.edges[e].right;
+  }
   return out;
+}
+
+namespace {
+
+PoreLattice build_3d(const Particles& p) {
+  if (p.size() < 4) throw std::invalid_argument("the 3-D pore lattice needs at least four particles");
+  std::vector<std::pair<Kernel::Point_3, std::size_t>> pts;
+  pts.reserve(p.size());
+  for (std::size_t i = 0; i < p.size(); ++i) pts.emplace_back(Kernel::Point_3(p.x[i].x, p.x[i].y, p.x[i].z), i);
+  Delaunay3 dt;
+  dt.insert(pts.begin(), pts.end());
+  if (dt.dimension() < 3) throw std::invalid_argument("the particle centres lie in a plane: no 3-D pore lattice");
+  struct Key {
+    std::array<std::int64_t, 4> sorted, ids;
+    Delaunay3::Cell_handle cell;
+  };
+  std::vector<Key> keys;
+  for (auto c = dt.finite_cells_begin(); c != dt.finite_cells_end(); ++c) {
+    Key k;
+    for (int v = 0; v < 4; ++v) k.ids[static_cast<std::size_t>(v)] = p.id[c->vertex(v)->info()];
+    // Canonical and positively oriented: sort, then swap the last two if the
+    // orientation flipped (an odd permutation).
+    k.sorted = k.ids;
+    std::sort(k.sorted.begin(), k.sorted.end());
+    k.cell = c;
+    keys.push_back(k);
+  }
+  std::sort(keys.begin(), keys.end(), [](const Key& a, const Key& b) { return a.sorted < b.sorted; });
+  std::unordered_map<std::int64_t, std::size_t> index;
+  for (std::size_t i = 0; i < p.size(); ++i) index[p.id[i]] = i;
+  PoreLattice out;
+  out.dim = Dim::three;
+  for (std::size_t k = 0; k < keys.size(); ++k) {
+    keys[k].cell->info() = static_cast<int>(k);
+    PoreLattice::Pore q;
+    q.particle = keys[k].sorted;
+    const Vec3& a = p.x[index[q.particle[0]]];
+    const Vec3 u = p.x[index[q.particle[1]]] - a, v = p.x[index[q.particle[2]]] - a, w = p.x[index[q.particle[3]]] - a;
+    if (dot(cross(u, v), w) < 0) std::swap(q.particle[2], q.particle[3]);
+    out.pores.push_back(q);
+  }
+  // Edges (pairs), canonical order.
+  for (auto e = dt.finite_edges_begin(); e != dt.finite_edges_end(); ++e) {
+    std::int64_t a = p.id[e->first->vertex(e->second)->info()], b = p.id[e->first->vertex(e->third)->info()];
+    if (a > b) std::swap(a, b);
+    PoreLattice::Edge ed;
+    ed.a = a;
+    ed.b = b;
+    out.edges.push_back(ed);
+  }
+  std::sort(out.edges.begin(), out.edges.end(),
+            [](const PoreLattice::Edge& x, const PoreLattice::Edge& y) { return std::pair(x.a, x.b) < std::pair(y.a, y.b); });
+  std::unordered_map<std::uint64_t, int> edge_of;
+  for (std::size_t e = 0; e < out.edges.size(); ++e) edge_of[pair_key(out.edges[e].a, out.edges[e].b)] = static_cast<int>(e);
+  // Throats: the finite facets, canonical order by their sorted particle ids.
+  struct FKey {
+    std::array<std::int64_t, 3> ids;
+    int left, right;
+  };
+  std::vector<FKey> fk;
+  for (auto f = dt.finite_facets_begin(); f != dt.finite_facets_end(); ++f) {
+    const auto c = f->first;
+    const int i = f->second;
+    FKey k;
+    int n = 0;
+    for (int v = 0; v < 4; ++v)
+      if (v != i) k.ids[static_cast<std::size_t>(n++)] = p.id[c->vertex(v)->info()];
+    std::sort(k.ids.begin(), k.ids.end());
+    int l = dt.is_infinite(c) ? -1 : c->info();
+    const auto g = c->neighbor(i);
+    int r = dt.is_infinite(g) ? -1 : g->info();
+    if (l < 0) std::swap(l, r);
+    if (r >= 0 && r < l) std::swap(l, r);
+    k.left = l;
+    k.right = r;
+    fk.push_back(k);
+  }
+  std::sort(fk.begin(), fk.end(), [](const FKey& a, const FKey& b) { return a.ids < b.ids; });
+  for (const FKey& k : fk) {
+    PoreLattice::Throat t;
+    t.pair = {edge_of.at(pair_key(k.ids[0], k.ids[1])), edge_of.at(pair_key(k.ids[0], k.ids[2])),
+              edge_of.at(pair_key(k.ids[1], k.ids[2]))};
+    t.left = k.left;
+    t.right = k.right;
+    out.throats.push_back(t);
+  }
+  return out;
+}
+
+// Solid angle at the origin of the triangle (a, b, c) (Van Oosterom &
+// Strackee 1983).
+double solid_angle(const Vec3& a, const Vec3& b, const Vec3& c) {
+  const double la = norm(a), lb = norm(b), lc = norm(c);
+  const double num = std::abs(dot(a, cross(b, c)));
+  const double den = la * lb * lc + dot(a, b) * lc + dot(a, c) * lb + dot(b, c) * la;
+  double om = 2 * std::atan2(num, den);
+  if (om < 0) om += 4 * std::numbers::pi;
+  return om;
+}
+
+}  // namespace
+
+double pore_volume_3d(const std::array<Vec3, 4>& x, const std::array<double, 4>& r) {
+  const double tet = std::abs(dot(x[1] - x[0], cross(x[2] - x[0], x[3] - x[0]))) / 6.0;
+  double sectors = 0;
+  for (int k = 0; k < 4; ++k) {
+    const auto i = static_cast<std::size_t>(k);
+    const Vec3 a = x[(i + 1) % 4] - x[i], b = x[(i + 2) % 4] - x[i], c = x[(i + 3) % 4] - x[i];
+    sectors += solid_angle(a, b, c) * r[i] * r[i] * r[i] / 3.0;
+  }
+  return std::max(0.0, tet - sectors);
+}
+
+std::array<Vec3, 4> pore_pressure_forces_3d(const std::array<Vec3, 4>& x, const std::array<double, 4>& r, double p) {
+  std::array<Vec3, 4> f{};
+  for (std::size_t k = 0; k < 4; ++k) {
+    // The three faces through k: (k, m, n) for the pairs of the others.
+    for (std::size_t m = 0; m < 4; ++m)
+      for (std::size_t n = m + 1; n < 4; ++n) {
+        if (m == k || n == k) continue;
+        const Vec3 u = x[m] - x[k], v = x[n] - x[k];
+        Vec3 nrm = cross(u, v);
+        const double len = norm(nrm);
+        if (!(len > 0)) continue;
+        nrm = nrm / len;
+        // Outward: away from the vertex not on this face.
+        std::size_t o = 0;
+        while (o == k || o == m || o == n) ++o;
+        if (dot(nrm, x[o] - x[k]) > 0) nrm = nrm * -1.0;
+        const double theta = std::atan2(norm(cross(u, v)), dot(u, v));
+        const double rr = std::min({r[k], norm(u), norm(v)});
+        f[k] += nrm * (p * 0.5 * theta * rr * rr);
+      }
+  }
+  return f;
 }
 
 double pore_area(const Vec3& xa, double ra, const Vec3& xb, double rb, const Vec3& xc, double rc) {

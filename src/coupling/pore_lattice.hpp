@@ -1,9 +1,10 @@
 #pragma once
-// The lattice conjugate to the particle assembly (2-D): pores are the
-// triangles of the Delaunay triangulation of the particle centres, and each
-// triangle edge (a particle pair: a bond, a contact or a gap) is the throat
-// between the two pores on either side of it. Geometry only; the flow on it
-// is coupling/lattice_flow.hpp.
+// The lattice conjugate to the particle assembly: pores are the cells of the
+// Delaunay triangulation of the particle centres (triangles in 2-D,
+// tetrahedra in 3-D), and each cell face is the throat between the two
+// pores on either side of it: in 2-D a triangle edge (one particle pair: a
+// bond, a contact or a gap), in 3-D a triangular face (three pairs).
+// Geometry only; the flow on it is coupling/lattice_flow.hpp.
 //
 // Triangulation: CGAL's Delaunay_triangulation_2 with exact predicates
 // (robust for the cocircular points of regular packings). Pores and edges
@@ -21,18 +22,30 @@ namespace hfdem {
 
 struct PoreLattice {
   struct Pore {
-    std::array<std::int64_t, 3> particle;  // particle ids, counter-clockwise
+    // Particle ids: 2-D counter-clockwise, [3] = -1; 3-D positively oriented.
+    std::array<std::int64_t, 4> particle{-1, -1, -1, -1};
   };
+  // A particle pair of the triangulation (an edge).
   struct Edge {
     std::int64_t a = -1, b = -1;  // particle ids, a < b
-    int left = -1, right = -1;    // adjacent pores (right = -1: an edge of the convex hull)
+    int left = -1, right = -1;    // 2-D: adjacent pores (right = -1: on the convex hull); 3-D: -1
   };
+  // The face between two pores: its pairs (2-D: pair[0] only; 3-D: the
+  // face's three edges) and its pores (right = -1: on the hull).
+  struct Throat {
+    std::array<int, 3> pair{-1, -1, -1};
+    int left = -1, right = -1;
+  };
+  Dim dim = Dim::two;
   std::vector<Pore> pores;
   std::vector<Edge> edges;
+  std::vector<Throat> throats;  // 2-D: throat k is edge k
+  int corners() const { return dim == Dim::two ? 3 : 4; }
 };
 
-// Delaunay triangulation of the particle centres (x, y). Needs at least three
-// particles, not all on a line; throws std::invalid_argument otherwise.
+// Delaunay triangulation of the particle centres (x, y in 2-D; x, y, z in
+// 3-D). Needs at least three (four) particles, not all on a line (plane);
+// throws std::invalid_argument otherwise.
 PoreLattice build_pore_lattice(const Particles& p);
 
 // Area of a triangle pore not covered by its three discs: the triangle area
@@ -51,5 +64,18 @@ double pore_area(const Vec3& xa, double ra, const Vec3& xb, double rb, const Vec
 // chords close a polygon and the net force is zero.
 std::array<Vec3, 3> pore_pressure_forces(const Vec3& xa, double ra, const Vec3& xb, double rb, const Vec3& xc,
                                          double rc, double p);
+
+// 3-D: volume of a tetrahedron pore not covered by its four spheres: the
+// tetrahedron's volume minus the four spherical sectors Omega_k r_k^3 / 3
+// (Omega_k the solid angle at k), clamped at 0.
+double pore_volume_3d(const std::array<Vec3, 4>& x, const std::array<double, 4>& r);
+
+// 3-D: force of a uniform pressure p in the tetrahedron pore on each of its
+// spheres. The wetted part of sphere k is its patch inside the solid angle
+// at k; the patch and the three flat sectors of its great circles in the
+// faces through k (angle theta_f, area theta_f r^2 / 2) close a volume, so
+// the force is p sum_f (theta_f r^2 / 2) n_f with n_f the tetrahedron's
+// outward normal of face f. Faces shared by two pores of one pressure cancel.
+std::array<Vec3, 4> pore_pressure_forces_3d(const std::array<Vec3, 4>& x, const std::array<double, 4>& r, double p);
 
 }  // namespace hfdem

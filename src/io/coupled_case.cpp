@@ -72,7 +72,6 @@ std::unique_ptr<BuiltCase> load_case(const std::string& path) {
   const bool coupled = root.has("fractures") && !lattice;
   std::optional<CaseNode> fractures_node;
   if (lattice) {
-    if (out->config.dim != Dim::two) root.fail_key("lattice_flow", "the lattice flow runs in 2-D (dimension: 2)");
     for (const char* k : {"flow", "coupling"})
       if (root.has(k))
         root.fail_key(k, "belongs to the fracture-network flow mode; a case with 'lattice_flow' has its flow "
@@ -111,7 +110,8 @@ std::unique_ptr<BuiltCase> load_case(const std::string& path) {
     cut = [&](Simulation& sim) -> std::size_t {
       const auto& p = sim.particles;
       const ParticleBounds bb = particle_bounds(p);
-      DomainBox box{{bb.lo.x, bb.lo.y, 0}, {bb.hi.x, bb.hi.y, 0}};
+      const bool three = out->config.dim == Dim::three;
+      DomainBox box{{bb.lo.x, bb.lo.y, three ? bb.lo.z : 0}, {bb.hi.x, bb.hi.y, three ? bb.hi.z : 0}};
       out->flow.domain.box = box;
       out->flow.domain.thickness = sim.walls.thickness;
       out->flow.fractures = parse_fractures(*fractures_node, box, base_dir);

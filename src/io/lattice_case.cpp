@@ -31,8 +31,8 @@ LatticeCaseConfig parse_lattice_flow(const CaseNode& n) {
     for (const CaseNode& w : ws->items()) {
       LatticeWell well;
       const std::vector<double> pos = w.numbers("position", dim::length);
-      if (pos.size() != 2) w.fail_key("position", "expected [x, y] (2-D)");
-      well.position = {pos[0], pos[1], 0.0};
+      if (pos.size() != 2 && pos.size() != 3) w.fail_key("position", "expected [x, y] (2-D) or [x, y, z] (3-D)");
+      well.position = {pos[0], pos[1], pos.size() == 3 ? pos[2] : 0.0};
       well.radius = w.number_or("radius", 0.0, dim::length);
       w.require_nonnegative("radius", well.radius);
       const bool q = w.has("rate"), p = w.has("pressure");

@@ -123,6 +123,39 @@ TEST(LatticeFlow, TransientTendsToSteady) {
   EXPECT_EQ(steady->lattice->wet_pores(), steady->lattice->lattice().pores.size());
 }
 
+// 3-D: pores are the tetrahedra of an fcc block; a rate well with storage
+// stores exactly what it injects (as in 2-D), and the pressure pushes only
+// the spheres around wet pores.
+TEST(LatticeFlow, RateWellIn3DStoresWhatItInjects) {
+  auto b = load_text("rate3d", R"(
+name: lattice3d
+dimension: 3
+units: normalised
+particles: {packing: fcc, nx: 8, ny: 8, nz: 8, radius: 0.5, radius_range: [0.998, 0.998]}
+material: {density: 1, modulus: 1, stiffness_ratio: 2.5, bond: {modulus: 1, criterion: none}}
+damping: 0.7
+time: {end_time: 1}
+fluid: {viscosity: 1.0e-3, density: 1}
+lattice_flow:
+  residual_aperture: 0.01
+  compressibility: 0.01
+  fluid_forces: false
+  wells: [{position: [4.1, 3.9, 3.2], rate: 1.0e-4}]
+)");
+  Simulation& sim = b->sim;
+  const LatticeFlow& f = *b->lattice;
+  EXPECT_EQ(f.lattice().dim, Dim::three);
+  for (int s = 0; s < 100; ++s) sim.step();
+  double stored = 0;
+  for (std::size_t k = 0; k < f.network().nodes.size(); ++k)
+    stored += 0.01 * f.network().nodes[k].volume * f.pressure()[k];
+  const double t = sim.time;
+  EXPECT_NEAR(f.well_volume(0), 1e-4 * t, 1e-12 * 1e-4 * t);
+  EXPECT_NEAR(stored, 1e-4 * t, 1e-9 * 1e-4 * t);
+  EXPECT_EQ(f.wet_pores(), f.lattice().pores.size());
+  EXPECT_GT(f.well_pressure(0), f.pressure()[f.network().nodes.size() - 1]);
+}
+
 TEST(LatticeFlow, BadInputNamesTheKey) {
   auto expect_error = [](const std::string& flow, const std::string& key) {
     try {

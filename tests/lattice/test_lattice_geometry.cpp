@@ -142,3 +142,92 @@ TEST(PoreLattice, UniformPressureGivesNoNetForceAndOrderIsCanonical) {
 
 }  // namespace
 }  // namespace hfdem
+
+namespace hfdem {
+namespace {
+
+// Four mutually touching spheres of radius r (a regular tetrahedron of side
+// 2r): the pore is the tetrahedron, (2r)^3 / (6 sqrt 2), less four sectors
+// of the solid angle arccos(23/27) each, Omega r^3 / 3.
+TEST(PoreLattice3D, VolumeOfFourTouchingSpheres) {
+  const double r = 0.6;
+  const std::array<Vec3, 4> x = {Vec3{0, 0, 0}, Vec3{2 * r, 0, 0}, Vec3{r, std::sqrt(3.0) * r, 0},
+                                 Vec3{r, std::sqrt(3.0) * r / 3, 2 * r * std::sqrt(2.0 / 3.0)}};
+  const double omega = std::acos(23.0 / 27.0);
+  const double exact = 8 * r * r * r / (6 * std::sqrt(2.0)) - 4 * omega * r * r * r / 3;
+  EXPECT_NEAR(pore_volume_3d(x, {r, r, r, r}), exact, 1e-13);
+  EXPECT_NEAR(pore_volume_3d(x, {0, 0, 0, 0}), 8 * r * r * r / (6 * std::sqrt(2.0)), 1e-13);
+  // Pressure on the three 60-degree sectors of each sphere: the outward
+  // unit normals of the three faces at a vertex sum to minus the opposite
+  // face's, so |F| = p (pi/6) r^2, pointing from the pore to the sphere.
+  const double p = 2.5;
+  const auto f = pore_pressure_forces_3d(x, {r, r, r, r}, p);
+  const Vec3 c = (x[0] + x[1] + x[2] + x[3]) * 0.25;
+  for (std::size_t k = 0; k < 4; ++k) {
+    EXPECT_NEAR(norm(f[k]), p * std::numbers::pi / 6 * r * r, 1e-13);
+    EXPECT_NEAR(dot(f[k], (x[k] - c) / norm(x[k] - c)), norm(f[k]), 1e-13);
+  }
+}
+
+// An fcc block: the triangulation is consistent (Euler: V - E + F - C = 1
+// for a triangulated convex body), every throat has its pores, a uniform
+// pressure gives no net force on an interior sphere, and the lattice does
+// not depend on memory order.
+TEST(PoreLattice3D, FccBlockTriangulation) {
+  Particles p;
+  p.dim = Dim::three;
+  std::int64_t id = 0;
+  for (const auto& s : fcc_lattice(5, 5, 5, 0.5)) p.add(id++, s.x, s.r, 1.0, 1.0, 0.5);
+  for (std::size_t i = 0; i < p.size(); ++i) {  // jiggle: a general triangulation
+    p.x[i].x += 0.05 * std::sin(1.7 * static_cast<double>(i));
+    p.x[i].y += 0.05 * std::cos(2.3 * static_cast<double>(i));
+    p.x[i].z += 0.05 * std::sin(0.9 * static_cast<double>(i) + 1);
+  }
+  const PoreLattice lat = build_pore_lattice(p);
+  ASSERT_EQ(lat.dim, Dim::three);
+  const long long V = static_cast<long long>(p.size()), E = static_cast<long long>(lat.edges.size()),
+                  F = static_cast<long long>(lat.throats.size()), C = static_cast<long long>(lat.pores.size());
+  EXPECT_EQ(V - E + F - C, 1);
+  std::vector<Vec3> f(p.size());
+  std::vector<char> hull(p.size(), 0);
+  for (const auto& t : lat.throats) {
+    EXPECT_GE(t.left, 0);
+    for (int pr : t.pair) ASSERT_GE(pr, 0);
+    if (t.right < 0)
+      for (int pr : t.pair)
+        hull[static_cast<std::size_t>(lat.edges[static_cast<std::size_t>(pr)].a)] =
+            hull[static_cast<std::size_t>(lat.edges[static_cast<std::size_t>(pr)].b)] = 1;
+  }
+  for (const auto& q : lat.pores) {
+    std::array<Vec3, 4> x;
+    std::array<double, 4> r;
+    for (std::size_t k = 0; k < 4; ++k) {
+      x[k] = p.x[static_cast<std::size_t>(q.particle[k])];
+      r[k] = p.radius[static_cast<std::size_t>(q.particle[k])];
+    }
+    EXPECT_GT(dot(x[1] - x[0], cross(x[2] - x[0], x[3] - x[0])), 0) << "positively oriented";
+    const auto g = pore_pressure_forces_3d(x, r, 1.0);
+    for (std::size_t k = 0; k < 4; ++k) f[static_cast<std::size_t>(q.particle[k])] += g[k];
+  }
+  int interior = 0;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (!hull[i]) {
+      ++interior;
+      EXPECT_LT(norm(f[i]), 1e-13) << "sphere " << i;
+    }
+  EXPECT_GT(interior, 20);
+  Particles r;
+  r.dim = Dim::three;
+  for (std::size_t k = p.size(); k-- > 0;) r.add(p.id[k], p.x[k], p.radius[k], 1.0, 1.0, 0.5);
+  const PoreLattice lr = build_pore_lattice(r);
+  ASSERT_EQ(lr.pores.size(), lat.pores.size());
+  ASSERT_EQ(lr.throats.size(), lat.throats.size());
+  for (std::size_t k = 0; k < lat.pores.size(); ++k) EXPECT_EQ(lr.pores[k].particle, lat.pores[k].particle);
+  for (std::size_t k = 0; k < lat.throats.size(); ++k) {
+    EXPECT_EQ(lr.throats[k].pair, lat.throats[k].pair);
+    EXPECT_EQ(lr.throats[k].left, lat.throats[k].left);
+  }
+}
+
+}  // namespace
+}  // namespace hfdem
