@@ -50,6 +50,24 @@ def main():
         fig.tight_layout()
         fig.savefig(out / "hubbert_willis.png", dpi=120)
         print("wrote", out / "hubbert_willis.png")
+    f = data / "kgd_length.csv"
+    if f.exists():
+        rows = [tuple(map(float, (r["t"], r["l"], r["l_kgd"], r["p"], r["p_kgd"]))) for r in csv.DictReader(open(f))]
+        rows = [r for r in rows if r[0] > 0]
+        fig, (ax, bx) = plt.subplots(1, 2, figsize=(9, 3.6))
+        ax.loglog([r[0] for r in rows], [r[2] for r in rows], "k-", label="KGD toughness: $0.9324(E'Qt/K')^{2/3}$")
+        ax.loglog([r[0] for r in rows], [r[1] for r in rows], ".", ms=3, label="hfdem lattice flow")
+        ax.set_xlabel("t [t0]")
+        ax.set_ylabel("half-length l [d]")
+        ax.legend(fontsize=8)
+        bx.loglog([r[0] for r in rows], [r[4] for r in rows], "k-", label="KGD: $0.1831(K'^4/(E'Qt))^{1/3}$")
+        bx.loglog([r[0] for r in rows], [max(r[3], 1e-12) for r in rows], ".", ms=3, label="hfdem well pressure")
+        bx.set_xlabel("t [t0]")
+        bx.set_ylabel("pressure [E]")
+        bx.legend(fontsize=8)
+        fig.tight_layout()
+        fig.savefig(out / "kgd.png", dpi=120)
+        print("wrote", out / "kgd.png")
 
 
 if __name__ == "__main__":

@@ -22,4 +22,14 @@ inline std::filesystem::path scratch(const std::string& group, const std::string
   return d;
 }
 
+// Writes `yaml` to a fresh scratch folder (group/name) as case.yaml and
+// returns its path.
+inline std::filesystem::path write_case(const std::string& group, const std::string& name, const std::string& yaml) {
+  const auto dir = scratch(group, name);
+  std::filesystem::create_directories(dir);
+  const auto path = dir / "case.yaml";
+  std::ofstream(path) << yaml;
+  return path;
+}
+
 }  // namespace hfdem::test_util

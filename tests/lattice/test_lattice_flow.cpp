@@ -14,11 +14,7 @@ namespace hfdem {
 namespace {
 
 std::unique_ptr<BuiltCase> load_text(const std::string& name, const std::string& yaml) {
-  const auto dir = test_util::scratch("lattice_flow", name);
-  std::filesystem::create_directories(dir);
-  const auto path = dir / "case.yaml";
-  std::ofstream(path) << yaml;
-  return load_case(path.string());
+  return load_case(test_util::write_case("lattice_flow", name, yaml).string());
 }
 
 std::string lattice_case(const std::string& flow) {

@@ -22,11 +22,7 @@ std::size_t index_of(const Particles& p, std::int64_t id) {
 }
 
 std::unique_ptr<BuiltCase> load_text(const std::string& name, const std::string& yaml) {
-  const auto dir = test_util::scratch("lattice", name);
-  std::filesystem::create_directories(dir);
-  const auto path = dir / "case.yaml";
-  std::ofstream(path) << yaml;
-  return load_case(path.string());
+  return load_case(test_util::write_case("lattice", name, yaml).string());
 }
 
 // ---------------------------------------------------------------------------
