@@ -211,9 +211,9 @@ void LatticeFlow::start(Simulation& sim) {
   well_peak_.assign(nw, cfg_.initial_pressure);
   well_peak_time_.assign(nw, 0.0);
 
-  update_geometry(sim);
+  update_geometry(sim, true);
   node_volume_prev_ = node_volume_;
-  mark_wet();
+  mark_wet(sim);
   last_time_ = sim.time;
   t0_ = sim.time;
   steps_since_ = 0;
@@ -237,7 +237,7 @@ void LatticeFlow::start(Simulation& sim) {
   apply_forces(sim);
 }
 
-void LatticeFlow::update_geometry(const Simulation& sim) {
+void LatticeFlow::update_geometry(const Simulation& sim, bool all) {
   const Particles& p = sim.particles;
   auto I = [&](std::int64_t id) { return index_of_id_[static_cast<std::size_t>(id)]; };
   bool remap = false;
@@ -269,7 +269,7 @@ void LatticeFlow::update_geometry(const Simulation& sim) {
       bond_of[pair_key(p.id[sim.bonds.i[k]], p.id[sim.bonds.j[k]])] = static_cast<std::int64_t>(k);
     for (std::size_t e = 0; e < lattice_.edges.size(); ++e)
       if (kind_[e] == intact_bond) edge_bond_[e] = bond_of.at(pair_key(lattice_.edges[e].a, lattice_.edges[e].b));
-    update_geometry(sim);
+    update_geometry(sim, all);
     return;
   }
   // A throat is as open as its widest pair (3-D: a face opens when one of
@@ -280,22 +280,29 @@ void LatticeFlow::update_geometry(const Simulation& sim) {
       if (pr >= 0) e = std::max(e, aperture_[static_cast<std::size_t>(pr)]);
     net_.segments[s].aperture = e;
   }
+  // Pore volumes: only the wet pores' matter (a dry pore's is computed when
+  // it turns wet, in mark_wet), all of them at the start.
   std::fill(node_volume_.begin(), node_volume_.end(), 0.0);
   for (std::size_t k = 0; k < lattice_.pores.size(); ++k) {
-    const auto& q = lattice_.pores[k].particle;
-    const std::size_t a = I(q[0]), b = I(q[1]), c = I(q[2]);
-    if (lattice_.dim == Dim::two) {
-      pore_volume_[k] = law_.thickness * pore_area(p.x[a], p.radius[a], p.x[b], p.radius[b], p.x[c], p.radius[c]);
-    } else {
-      const std::size_t d = I(q[3]);
-      pore_volume_[k] = pore_volume_3d({p.x[a], p.x[b], p.x[c], p.x[d]}, {p.radius[a], p.radius[b], p.radius[c], p.radius[d]});
-    }
-    node_volume_[static_cast<std::size_t>(node_of_pore_[k])] += pore_volume_[k];
+    const auto n = static_cast<std::size_t>(node_of_pore_[k]);
+    if (all || wet_[n]) pore_volume_[k] = pore_volume_now(k, p);
+    node_volume_[n] += pore_volume_[k];
   }
 }
 
-void LatticeFlow::mark_wet() {
+double LatticeFlow::pore_volume_now(std::size_t k, const Particles& p) const {
+  auto I = [&](std::int64_t id) { return index_of_id_[static_cast<std::size_t>(id)]; };
+  const auto& q = lattice_.pores[k].particle;
+  const std::size_t a = I(q[0]), b = I(q[1]), c = I(q[2]);
+  if (lattice_.dim == Dim::two)
+    return law_.thickness * pore_area(p.x[a], p.radius[a], p.x[b], p.radius[b], p.x[c], p.radius[c]);
+  const std::size_t d = I(q[3]);
+  return pore_volume_3d({p.x[a], p.x[b], p.x[c], p.x[d]}, {p.radius[a], p.radius[b], p.radius[c], p.radius[d]});
+}
+
+void LatticeFlow::mark_wet(const Simulation& sim) {
   const std::size_t nn = net_.nodes.size();
+  was_wet_ = wet_;
   std::fill(wet_.begin(), wet_.end(), 0);
   // Adjacency of the open pipes.
   std::vector<int> start(nn + 1, 0), adj;
@@ -328,6 +335,21 @@ void LatticeFlow::mark_wet() {
         stack.push_back(static_cast<int>(m));
       }
     }
+  }
+  // Pores that turned wet: their volume now, and no rate of change for this
+  // first step (their fluid starts at p_init).
+  bool turned = false;
+  for (std::size_t k = 0; k < nn; ++k) turned |= wet_[k] && !was_wet_[k];
+  if (turned) {
+    for (std::size_t k = 0; k < lattice_.pores.size(); ++k) {
+      const auto n = static_cast<std::size_t>(node_of_pore_[k]);
+      if (!wet_[n] || was_wet_[n]) continue;
+      node_volume_[n] -= pore_volume_[k];
+      pore_volume_[k] = pore_volume_now(k, sim.particles);
+      node_volume_[n] += pore_volume_[k];
+    }
+    for (std::size_t k = 0; k < nn; ++k)
+      if (wet_[k] && !was_wet_[k]) node_volume_prev_[k] = node_volume_[k];
   }
   for (std::size_t k = 0; k < nn; ++k) net_.nodes[k].volume = wet_[k] ? node_volume_[k] : 0.0;
 }
@@ -427,8 +449,8 @@ void LatticeFlow::before_forces(Simulation& sim) {
   if (++steps_since_ < cfg_.interval) return;
   steps_since_ = 0;
   refresh_index(sim);
-  update_geometry(sim);
-  mark_wet();
+  update_geometry(sim, false);
+  mark_wet(sim);
   const double dt = sim.time - last_time_;
   if (dt > 0) solve(dt);
   last_time_ = sim.time;

@@ -120,8 +120,9 @@ class LatticeFlow : public StepHook {
 
  private:
   void refresh_index(const Simulation& sim);
-  void update_geometry(const Simulation& sim);
-  void mark_wet();
+  void update_geometry(const Simulation& sim, bool all);
+  double pore_volume_now(std::size_t pore, const Particles& p) const;
+  void mark_wet(const Simulation& sim);
   void solve(double dt);
   void apply_forces(Simulation& sim) const;
   double well_target_pressure(std::size_t w, double t) const;
@@ -144,7 +145,7 @@ class LatticeFlow : public StepHook {
   std::vector<double> gap0_, gap_, aperture_;
   std::vector<double> pore_volume_, node_volume_, node_volume_prev_, pore_rate_, conductance_;
   std::vector<double> pressure_;
-  std::vector<std::uint8_t> wet_;
+  std::vector<std::uint8_t> wet_, was_wet_;
   std::vector<std::size_t> index_of_id_;
   std::vector<double> well_rate_, well_volume_, well_peak_, well_peak_time_;
   double last_time_ = 0.0;
