@@ -457,6 +457,13 @@ void LatticeFlow::before_forces(Simulation& sim) {
   apply_forces(sim);
 }
 
+std::uint8_t LatticeFlow::edge_kind_now(std::size_t k, const Simulation& sim) const {
+  if (kind_[k] != intact_bond) return kind_[k];
+  const auto b = static_cast<std::size_t>(edge_bond_[k]);
+  if (b < sim.bonds.size() && sim.bonds.status[b] != BondStatus::intact) return broken_bond;
+  return intact_bond;
+}
+
 std::size_t LatticeFlow::wet_pores() const {
   std::size_t n = 0;
   for (std::size_t k = 0; k < lattice_.pores.size(); ++k) n += wet_[static_cast<std::size_t>(node_of_pore_[k])];

@@ -101,6 +101,9 @@ class LatticeFlow : public StepHook {
   int throat_of_segment(std::size_t s) const { return throat_of_seg_[s]; }
   // Edge k: 0 never bonded, 1 intact bond, 2 broken bond, 3 natural fracture.
   std::uint8_t edge_kind(std::size_t k) const { return kind_[k]; }
+  // The same with the bonds as they are now (kinds are updated at the next
+  // flow step; a bond broken by this step's forces is broken here already).
+  std::uint8_t edge_kind_now(std::size_t k, const Simulation& sim) const;
   double edge_aperture(std::size_t k) const { return aperture_[k]; }
   double edge_gap(std::size_t k) const { return gap_[k]; }
   double pore_volume(std::size_t pore) const { return pore_volume_[pore]; }

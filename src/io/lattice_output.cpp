@@ -43,7 +43,7 @@ void write_lattice_vtp(std::ostream& os, const LatticeFlow& flow, const Simulati
   std::vector<double> pressure, aperture, gap, volume;
   std::vector<std::int32_t> wet, kind, node, broken;
   for (std::size_t e = 0; e < lat.edges.size(); ++e) {
-    const std::uint8_t k = flow.edge_kind(e);
+    const std::uint8_t k = flow.edge_kind_now(e, sim);
     if (k < 2) continue;
     line_conn.insert(line_conn.end(), {I(lat.edges[e].a), I(lat.edges[e].b)});
     line_off.push_back(static_cast<std::int64_t>(line_conn.size()));
