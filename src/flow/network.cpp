@@ -333,15 +333,15 @@ int insert_node_on_nearest_segment(FlowNetwork& net, const Vec3& p, double toler
   n.cluster = na.cluster;
   net.nodes.push_back(n);
   const int id = static_cast<int>(net.nodes.size()) - 1;
-  net.segments[best] = {seg.a, id, seg.length * t, seg.fracture};
-  net.segments.push_back({id, seg.b, seg.length * (1.0 - t), seg.fracture});
+  net.segments[best] = {seg.a, id, seg.length * t, seg.fracture, seg.width, seg.area * t};
+  net.segments.push_back({id, seg.b, seg.length * (1.0 - t), seg.fracture, seg.width, seg.area * (1.0 - t)});
   return id;
 }
 
 void segment_conductances(const FlowNetwork& net, const CubicLaw& law, std::vector<double>& out) {
   out.resize(net.segments.size());
   for (std::size_t s = 0; s < net.segments.size(); ++s)
-    out[s] = law.conductance(net.segment_aperture(s), net.segments[s].length);
+    out[s] = law.conductance(net.segment_aperture(s), net.segments[s].length) * net.segments[s].width;
 }
 
 ApertureRatios aperture_ratios(const FlowNetwork& net) {

@@ -28,7 +28,15 @@ struct FlowNode {
 struct FlowSegment {
   int a = -1, b = -1;   // end nodes
   double length = 0.0;  // along the fracture (arc length of a polyline piece)
-  int fracture = -1;    // index into FractureSet::fractures_2d()
+  int fracture = -1;    // index into FractureSet::fractures_2d() (a 3-D network: fractures_3d())
+  // Flow width, a factor of the conductance C = e^3 W width / (12 mu L): 1 in
+  // 2-D (W is the thickness); a 3-D pipe's channel width (flow/network3d.hpp).
+  double width = 1.0;
+  // Fracture area the segment stands for (its fluid volume is area x W x the
+  // mean aperture, the storage of a transient run); 0: length x width.
+  double area = 0.0;
+
+  double fracture_area() const { return area > 0 ? area : length * width; }
 };
 
 struct FlowNetwork {
@@ -82,8 +90,8 @@ int nearest_node(const FlowNetwork& net, const Vec3& p);
 // the network has no segment. Segment lengths are split in proportion.
 int insert_node_on_nearest_segment(FlowNetwork& net, const Vec3& p, double tolerance);
 
-// Cubic-law conductance of every segment, C_s = e_s^3 W / (12 mu L_s) with
-// e_s the wedge aperture (eqs. 8, 12, 20). `out` is resized (no allocation
+// Cubic-law conductance of every segment, C_s = e_s^3 W width_s / (12 mu L_s)
+// with e_s the wedge aperture (eqs. 8, 12, 20). `out` is resized (no allocation
 // when it already has the right size).
 void segment_conductances(const FlowNetwork& net, const CubicLaw& law, std::vector<double>& out);
 

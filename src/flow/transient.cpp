@@ -20,8 +20,8 @@ void require(bool ok, const std::string& what) {
 void node_storage(const FlowNetwork& net, double thickness, double compressibility, std::vector<double>& out) {
   out.assign(net.nodes.size(), 0.0);
   for (const FlowSegment& s : net.segments) {
-    // Fluid volume of the wedge L W (e_a + e_b)/2, half to each end.
-    const double half = 0.25 * compressibility * thickness * s.length *
+    // Fluid volume of the wedge A W (e_a + e_b)/2 (A = L in 2-D), half to each end.
+    const double half = 0.25 * compressibility * thickness * s.fracture_area() *
                         (net.nodes[s.a].aperture + net.nodes[s.b].aperture);
     out[s.a] += half;
     out[s.b] += half;

@@ -8,3 +8,4 @@ hfdem_test(test_flow_verification verification hfdem_flow test_flow_verification
 hfdem_test(test_flow_solver unit hfdem_flow test_flow_solver.cpp)
 hfdem_test(test_flow_case unit hfdem_flow test_flow_case.cpp)
 hfdem_test(test_transient verification hfdem_flow test_transient.cpp)
+hfdem_test(test_network3d verification hfdem_flow test_network3d.cpp)

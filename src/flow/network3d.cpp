@@ -1,0 +1,562 @@
+#include "flow/network3d.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+#include <map>
+#include <numeric>
+#include <unordered_map>
+#include <utility>
+
+namespace hfdem {
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+Vec3 unit(const Vec3& v) {
+  const double n = norm(v);
+  return n > 0 ? v / n : Vec3{0, 0, 1};
+}
+
+double box_diagonal(const DomainBox& b) { return norm(b.hi - b.lo); }
+
+// One half-space of the box: coordinate `axis` >= value (lower) or <= value.
+struct BoxPlane {
+  int axis;
+  double value;
+  bool lower;
+  double inside(const Vec3& p) const { return lower ? p[axis] - value : value - p[axis]; }  // >= 0 inside
+};
+
+std::vector<BoxPlane> box_planes(const DomainBox& b) {
+  return {{0, b.lo.x, true}, {0, b.hi.x, false}, {1, b.lo.y, true},
+          {1, b.hi.y, false}, {2, b.lo.z, true}, {2, b.hi.z, false}};
+}
+
+// Sutherland-Hodgman against one box plane; new points are put exactly on it.
+std::vector<Vec3> clip_polygon(const std::vector<Vec3>& poly, const BoxPlane& h) {
+  std::vector<Vec3> out;
+  const std::size_t n = poly.size();
+  for (std::size_t k = 0; k < n; ++k) {
+    const Vec3& a = poly[k];
+    const Vec3& b = poly[(k + 1) % n];
+    const double sa = h.inside(a), sb = h.inside(b);
+    if (sa >= 0) out.push_back(a);
+    if ((sa >= 0) != (sb >= 0)) {
+      Vec3 x = a + (b - a) * (sa / (sa - sb));
+      x[h.axis] = h.value;
+      out.push_back(x);
+    }
+  }
+  return out;
+}
+
+double polygon_area(const std::vector<Vec3>& poly) {
+  Vec3 s{0, 0, 0};
+  for (std::size_t k = 0; k < poly.size(); ++k) s += cross(poly[k], poly[(k + 1) % poly.size()]);
+  return 0.5 * norm(s);
+}
+
+Vec3 closest_on_segment(const Vec3& p, const Vec3& a, const Vec3& b) {
+  const Vec3 d = b - a;
+  const double l2 = norm2(d);
+  const double t = l2 > 0 ? std::clamp(dot(p - a, d) / l2, 0.0, 1.0) : 0.0;
+  return a + d * t;
+}
+
+// A fracture's frame and its clipped polygon in plane coordinates (u, v).
+struct Plane2D {
+  Vec3 origin, u, v, n;
+  std::vector<std::array<double, 2>> poly;  // counter-clockwise
+
+  std::array<double, 2> to2d(const Vec3& p) const { return {dot(p - origin, u), dot(p - origin, v)}; }
+  Vec3 to3d(const std::array<double, 2>& q) const { return origin + u * q[0] + v * q[1]; }
+  // Is the plane point q inside the convex polygon (within tol)?
+  bool contains(const std::array<double, 2>& q, double tol) const {
+    for (std::size_t k = 0; k < poly.size(); ++k) {
+      const auto& a = poly[k];
+      const auto& b = poly[(k + 1) % poly.size()];
+      const double ex = b[0] - a[0], ey = b[1] - a[1], len = std::hypot(ex, ey);
+      if (len == 0) continue;
+      if ((ex * (q[1] - a[1]) - ey * (q[0] - a[0])) / len < -tol) return false;
+    }
+    return true;
+  }
+};
+
+Plane2D make_plane(const Fracture3D& f, const std::vector<Vec3>& poly3) {
+  Plane2D p;
+  p.origin = f.centre;
+  p.u = f.axis_u;
+  p.v = f.axis_v();
+  p.n = f.normal;
+  for (const Vec3& x : poly3) p.poly.push_back(p.to2d(x));
+  double a = 0;
+  for (std::size_t k = 0; k < p.poly.size(); ++k) {
+    const auto& s = p.poly[k];
+    const auto& t = p.poly[(k + 1) % p.poly.size()];
+    a += s[0] * t[1] - s[1] * t[0];
+  }
+  if (a < 0) std::reverse(p.poly.begin(), p.poly.end());
+  return p;
+}
+
+// Closest point of the fracture's clipped polygon to p.
+Vec3 closest_on_polygon(const Plane2D& pl, const std::vector<Vec3>& poly3, const Vec3& p) {
+  const Vec3 q = p - pl.n * dot(pl.n, p - pl.origin);
+  if (pl.contains(pl.to2d(q), 0.0)) return q;
+  Vec3 best = poly3.front();
+  double best_d = kInf;
+  for (std::size_t k = 0; k < poly3.size(); ++k) {
+    const Vec3 c = closest_on_segment(p, poly3[k], poly3[(k + 1) % poly3.size()]);
+    const double d = norm(c - p);
+    if (d < best_d) {
+      best_d = d;
+      best = c;
+    }
+  }
+  return best;
+}
+
+// Merges points closer than tol into one node (first come keeps its place).
+class NodeMerger3D {
+ public:
+  NodeMerger3D(double tol, std::vector<FlowNode>& nodes) : tol_(tol), cell_(tol > 0 ? 2 * tol : 1.0), nodes_(nodes) {}
+
+  int node_at(const Vec3& p) {
+    const Key k = key(p);
+    int best = -1;
+    double best_d = kInf;
+    for (long long dx = -1; dx <= 1; ++dx)
+      for (long long dy = -1; dy <= 1; ++dy)
+        for (long long dz = -1; dz <= 1; ++dz) {
+          const auto it = bins_.find(Key{k.x + dx, k.y + dy, k.z + dz});
+          if (it == bins_.end()) continue;
+          for (const int n : it->second) {
+            const double d = norm(nodes_[n].position - p);
+            if (d <= tol_ && (d < best_d || (d == best_d && n < best))) {
+              best_d = d;
+              best = n;
+            }
+          }
+        }
+    if (best >= 0) return best;
+    FlowNode node;
+    node.position = p;
+    nodes_.push_back(node);
+    const int id = static_cast<int>(nodes_.size()) - 1;
+    bins_[k].push_back(id);
+    return id;
+  }
+
+ private:
+  struct Key {
+    long long x, y, z;
+    bool operator==(const Key&) const = default;
+  };
+  struct KeyHash {
+    std::size_t operator()(const Key& k) const {
+      std::size_t h = std::hash<long long>()(k.x);
+      h = h * 0x9e3779b97f4a7c15ULL ^ std::hash<long long>()(k.y);
+      return h * 0x9e3779b97f4a7c15ULL ^ std::hash<long long>()(k.z);
+    }
+  };
+  Key key(const Vec3& p) const {
+    return {static_cast<long long>(std::floor(p.x / cell_)), static_cast<long long>(std::floor(p.y / cell_)),
+            static_cast<long long>(std::floor(p.z / cell_))};
+  }
+
+  double tol_, cell_;
+  std::vector<FlowNode>& nodes_;
+  std::unordered_map<Key, std::vector<int>, KeyHash> bins_;
+};
+
+// The six faces of the box as rectangles (for intersection_trace) with their flags.
+struct Face {
+  Fracture3D rect;
+  BoundarySide side;
+  int axis;
+  double value;
+};
+
+std::vector<Face> box_faces(const DomainBox& b) {
+  const Vec3 c = (b.lo + b.hi) * 0.5, L = b.hi - b.lo;
+  const Vec3 ex{1, 0, 0}, ey{0, 1, 0}, ez{0, 0, 1};
+  auto face = [&](int axis, bool lower, BoundarySide side) {
+    Vec3 centre = c;
+    centre[axis] = lower ? b.lo[axis] : b.hi[axis];
+    // axis_u and axis_v = normal x axis_u follow the cyclic order x -> y -> z.
+    const Vec3 n = axis == 0 ? ex : axis == 1 ? ey : ez;
+    const Vec3 u = axis == 0 ? ey : axis == 1 ? ez : ex;
+    const int iu = (axis + 1) % 3, iv = (axis + 2) % 3;
+    return Face{Fracture3D::rectangle(centre, n, u, L[iu], L[iv], 1.0), side, axis, centre[axis]};
+  };
+  return {face(0, true, side_xmin), face(0, false, side_xmax), face(1, true, side_ymin),
+          face(1, false, side_ymax), face(2, true, side_zmin), face(2, false, side_zmax)};
+}
+
+// A convex polygon in the plane with a label on each edge: the edge from
+// vertex k to k+1 has label[k] (-1: the fracture's outline, j: the bisector
+// with node j).
+struct Cell {
+  std::vector<std::array<double, 2>> pts;
+  std::vector<int> label;
+};
+
+// Keeps the part of the cell with (x - m).d <= 0; the new edge gets `lab`.
+void clip_cell(Cell& c, const std::array<double, 2>& m, const std::array<double, 2>& d, int lab) {
+  Cell out;
+  const std::size_t n = c.pts.size();
+  auto side = [&](const std::array<double, 2>& x) { return (x[0] - m[0]) * d[0] + (x[1] - m[1]) * d[1]; };
+  for (std::size_t k = 0; k < n; ++k) {
+    const auto& a = c.pts[k];
+    const auto& b = c.pts[(k + 1) % n];
+    const double sa = side(a), sb = side(b);
+    const bool ina = sa <= 0, inb = sb <= 0;
+    if (ina) {
+      out.pts.push_back(a);
+      out.label.push_back(c.label[k]);
+    }
+    if (ina != inb) {
+      const double t = sa / (sa - sb);
+      const std::array<double, 2> x{a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1])};
+      out.pts.push_back(x);
+      out.label.push_back(ina ? lab : c.label[k]);
+    }
+  }
+  c = std::move(out);
+}
+
+double cell_area(const Cell& c) {
+  double a = 0;
+  for (std::size_t k = 0; k < c.pts.size(); ++k) {
+    const auto& s = c.pts[k];
+    const auto& t = c.pts[(k + 1) % c.pts.size()];
+    a += s[0] * t[1] - s[1] * t[0];
+  }
+  return 0.5 * std::abs(a);
+}
+
+struct VoronoiEdge {
+  int i, j;  // positions in the node list, i < j
+  double width;
+};
+
+// The Voronoi tessellation of the plane points `p` of one fracture's nodes
+// within its polygon: the shared edge length w_ij of each pair i < j with a
+// positive one (the mean of what the two cells give), and each cell's area.
+std::vector<VoronoiEdge> voronoi_edges(const Plane2D& pl, const std::vector<std::array<double, 2>>& p, double tiny,
+                                       std::vector<double>& area) {
+  const std::size_t m = p.size();
+  area.assign(m, 0.0);
+  std::map<std::pair<int, int>, std::pair<double, double>> w;  // (i<j) -> (from cell i, from cell j)
+  std::vector<int> order(m);
+  std::vector<double> dist(m);
+  for (std::size_t i = 0; i < m; ++i) {
+    Cell c;
+    c.pts = pl.poly;
+    c.label.assign(c.pts.size(), -1);
+    std::iota(order.begin(), order.end(), 0);
+    for (std::size_t j = 0; j < m; ++j) dist[j] = std::hypot(p[j][0] - p[i][0], p[j][1] - p[i][1]);
+    std::sort(order.begin(), order.end(),
+              [&](int a, int b) { return dist[a] < dist[b] || (dist[a] == dist[b] && a < b); });
+    double reach = kInf;  // max distance from p_i to a cell vertex
+    for (int j : order) {
+      if (j == static_cast<int>(i)) continue;
+      if (dist[j] > 2.0 * reach * (1 + 1e-12)) break;  // this bisector, and every later one, misses the cell
+      const std::array<double, 2> mid{0.5 * (p[i][0] + p[j][0]), 0.5 * (p[i][1] + p[j][1])};
+      const std::array<double, 2> d{p[j][0] - p[i][0], p[j][1] - p[i][1]};
+      clip_cell(c, mid, d, j);
+      if (c.pts.empty()) break;
+      reach = 0;
+      for (const auto& x : c.pts) reach = std::max(reach, std::hypot(x[0] - p[i][0], x[1] - p[i][1]));
+    }
+    area[i] = cell_area(c);
+    for (std::size_t k = 0; k < c.pts.size(); ++k) {
+      const int j = c.label[k];
+      if (j < 0) continue;
+      const auto& a = c.pts[k];
+      const auto& b = c.pts[(k + 1) % c.pts.size()];
+      const double len = std::hypot(b[0] - a[0], b[1] - a[1]);
+      const int lo = std::min<int>(static_cast<int>(i), j), hi = std::max<int>(static_cast<int>(i), j);
+      auto& e = w[{lo, hi}];
+      (static_cast<int>(i) == lo ? e.first : e.second) += len;
+    }
+  }
+  std::vector<VoronoiEdge> out;
+  for (const auto& [ij, e] : w) {
+    const double width = 0.5 * (e.first + e.second);
+    if (width > tiny) out.push_back({ij.first, ij.second, width});
+  }
+  return out;
+}
+
+}  // namespace
+
+std::vector<Vec3> clip_fracture_to_box(const Fracture3D& f, const DomainBox& box, int disc_vertices) {
+  std::vector<Vec3> poly = f.outline(disc_vertices);
+  for (const BoxPlane& h : box_planes(box)) {
+    poly = clip_polygon(poly, h);
+    if (poly.size() < 3) return {};
+  }
+  return poly;
+}
+
+double fracture_area_in_box(const Fracture3D& f, const DomainBox& box, int disc_vertices) {
+  const auto poly = clip_fracture_to_box(f, box, disc_vertices);
+  return poly.size() < 3 ? 0.0 : polygon_area(poly);
+}
+
+std::optional<std::pair<Vec3, Vec3>> clip_segment_to_box(const Vec3& a, const Vec3& b, const DomainBox& box) {
+  double t0 = 0, t1 = 1;
+  const Vec3 d = b - a;
+  for (int k = 0; k < 3; ++k) {
+    if (d[k] == 0) {
+      if (a[k] < box.lo[k] || a[k] > box.hi[k]) return std::nullopt;
+      continue;
+    }
+    double s0 = (box.lo[k] - a[k]) / d[k], s1 = (box.hi[k] - a[k]) / d[k];
+    if (s0 > s1) std::swap(s0, s1);
+    t0 = std::max(t0, s0);
+    t1 = std::min(t1, s1);
+    if (t0 > t1) return std::nullopt;
+  }
+  return std::make_pair(a + d * t0, a + d * t1);
+}
+
+int nearest_node_3d(const FlowNetwork& net, const Vec3& p) {
+  int best = -1;
+  double best_d = kInf;
+  for (std::size_t i = 0; i < net.nodes.size(); ++i) {
+    const double d = norm(net.nodes[i].position - p);
+    if (d < best_d) {
+      best_d = d;
+      best = static_cast<int>(i);
+    }
+  }
+  return best;
+}
+
+std::vector<Fracture3D> regular_planes_3d(const RegularPlanesSpec& spec, const DomainBox& box) {
+  Vec3 n = unit(spec.normal);
+  // Deterministic sign: the largest component positive.
+  int big = 0;
+  for (int k = 1; k < 3; ++k)
+    if (std::abs(n[k]) > std::abs(n[big])) big = k;
+  if (n[big] < 0) n = n * -1.0;
+  double cmin = kInf, cmax = -kInf;
+  for (int c = 0; c < 8; ++c) {
+    const Vec3 p{(c & 1) ? box.hi.x : box.lo.x, (c & 2) ? box.hi.y : box.lo.y, (c & 4) ? box.hi.z : box.lo.z};
+    cmin = std::min(cmin, dot(n, p));
+    cmax = std::max(cmax, dot(n, p));
+  }
+  const double offset = spec.offset < 0 ? 0.5 * spec.spacing : spec.offset;
+  const double eps = 1e-12 * std::max(cmax - cmin, 1e-300);
+  const Vec3 centre = (box.lo + box.hi) * 0.5;
+  const double size = 1.5 * box_diagonal(box);
+  // An in-plane axis: the coordinate axis least aligned with n, projected.
+  int least = 0;
+  for (int k = 1; k < 3; ++k)
+    if (std::abs(n[k]) < std::abs(n[least])) least = k;
+  Vec3 axis{0, 0, 0};
+  axis[least] = 1;
+  std::vector<Fracture3D> out;
+  for (long long k = 0;; ++k) {
+    const double c = cmin + offset + static_cast<double>(k) * spec.spacing;
+    if (c >= cmax - eps) break;
+    if (c <= cmin + eps) continue;
+    Fracture3D f = Fracture3D::rectangle(centre + n * (c - dot(n, centre)), n, axis, size, size, spec.aperture);
+    f.set = spec.set;
+    out.push_back(f);
+  }
+  return out;
+}
+
+FlowNetwork build_network_3d(const FractureSet& fractures, const DomainBox& box, const Network3DOptions& options,
+                             Network3DReport* report) {
+  FlowNetwork net;
+  net.domain = box;
+  Network3DReport local;
+  Network3DReport& rep = report ? *report : local;
+  rep = Network3DReport{};
+  const auto& fr = fractures.fractures_3d();
+  const int nf = static_cast<int>(fr.size());
+  const double diag = box_diagonal(box);
+  const double tol = options.snap_tolerance * diag;
+
+  // Each fracture clipped to the box, its plane frame and bounds.
+  std::vector<std::vector<Vec3>> poly(nf);
+  std::vector<Plane2D> plane(nf);
+  std::vector<std::pair<Vec3, Vec3>> bounds(nf);
+  std::vector<int> inside;
+  for (int f = 0; f < nf; ++f) {
+    poly[f] = clip_fracture_to_box(fr[f], box, options.disc_vertices);
+    if (poly[f].size() < 3 || !(polygon_area(poly[f]) > 0)) {
+      poly[f].clear();
+      rep.fractures_outside.push_back(f);
+      continue;
+    }
+    inside.push_back(f);
+    plane[f] = make_plane(fr[f], poly[f]);
+    Vec3 lo{kInf, kInf, kInf}, hi{-kInf, -kInf, -kInf};
+    for (const Vec3& p : poly[f])
+      for (int k = 0; k < 3; ++k) {
+        lo[k] = std::min(lo[k], p[k]);
+        hi[k] = std::max(hi[k], p[k]);
+      }
+    bounds[f] = {lo, hi};
+  }
+
+  NodeMerger3D merger(tol, net.nodes);
+  std::vector<std::pair<int, int>> node_fracture;  // (node, fracture)
+  auto add_node = [&](const Vec3& p, std::initializer_list<int> on) {
+    const int id = merger.node_at(p);
+    for (int f : on) node_fracture.emplace_back(id, f);
+    return id;
+  };
+
+  // Fracture-face traces.
+  const std::vector<Face> faces = box_faces(box);
+  for (int f : inside)
+    for (const Face& face : faces) {
+      const auto t = intersection_trace(fr[f], face.rect);
+      if (!t || !(norm(t->second - t->first) > tol)) continue;
+      Vec3 mid = (t->first + t->second) * 0.5;
+      mid[face.axis] = face.value;
+      add_node(mid, {f});
+      ++rep.face_traces;
+    }
+
+  // Fracture-fracture traces: candidate pairs by overlapping bounds (sweep in x).
+  std::vector<int> by_x = inside;
+  std::sort(by_x.begin(), by_x.end(), [&](int a, int b) { return bounds[a].first.x < bounds[b].first.x; });
+  for (std::size_t a = 0; a < by_x.size(); ++a) {
+    const int f = by_x[a];
+    for (std::size_t b = a + 1; b < by_x.size(); ++b) {
+      const int g = by_x[b];
+      if (bounds[g].first.x > bounds[f].second.x + tol) break;
+      bool overlap = true;
+      for (int k = 1; k < 3; ++k)
+        overlap = overlap && bounds[g].first[k] <= bounds[f].second[k] + tol &&
+                  bounds[f].first[k] <= bounds[g].second[k] + tol;
+      if (!overlap) continue;
+      const auto t = intersection_trace(fr[f], fr[g]);
+      if (!t) continue;
+      const auto c = clip_segment_to_box(t->first, t->second, box);
+      if (!c || !(norm(c->second - c->first) > tol)) continue;
+      add_node((c->first + c->second) * 0.5, {std::min(f, g), std::max(f, g)});
+      ++rep.intersections;
+    }
+  }
+
+  // Extra points (wells): on the nearest fracture, and on every fracture through that point.
+  for (const Vec3& p : options.points) {
+    int best = -1;
+    double best_d = kInf;
+    Vec3 at = p;
+    for (int f : inside) {
+      const Vec3 q = closest_on_polygon(plane[f], poly[f], p);
+      const double d = norm(q - p);
+      if (d < best_d) {
+        best_d = d;
+        best = f;
+        at = q;
+      }
+    }
+    if (best < 0) {
+      rep.point_nodes.push_back(-1);
+      rep.point_distance.push_back(kInf);
+      continue;
+    }
+    const int id = add_node(at, {best});
+    for (int f : inside)
+      if (f != best && std::abs(dot(plane[f].n, net.nodes[id].position - plane[f].origin)) <= tol &&
+          plane[f].contains(plane[f].to2d(net.nodes[id].position), tol))
+        node_fracture.emplace_back(id, f);
+    rep.point_nodes.push_back(id);
+    rep.point_distance.push_back(norm(net.nodes[id].position - p));
+  }
+
+  std::sort(node_fracture.begin(), node_fracture.end());
+  node_fracture.erase(std::unique(node_fracture.begin(), node_fracture.end()), node_fracture.end());
+
+  // Node apertures: the mean e0 of the fractures meeting there.
+  std::vector<double> sum(net.nodes.size(), 0.0);
+  std::vector<int> count(net.nodes.size(), 0);
+  std::vector<std::vector<int>> nodes_of(nf);
+  for (const auto& [n, f] : node_fracture) {
+    sum[n] += fr[f].aperture;
+    ++count[n];
+    nodes_of[f].push_back(n);
+  }
+  for (std::size_t n = 0; n < net.nodes.size(); ++n) {
+    net.nodes[n].aperture = count[n] > 0 ? sum[n] / count[n] : 0.0;
+    net.nodes[n].initial_aperture = net.nodes[n].aperture;
+  }
+
+  // Pipes: Voronoi neighbours on each fracture.
+  for (int f : inside) {
+    const auto& ids = nodes_of[f];
+    if (ids.empty()) {
+      rep.fractures_isolated.push_back(f);
+      continue;
+    }
+    if (ids.size() == 1) {
+      rep.fractures_single.push_back(f);
+      continue;
+    }
+    std::vector<std::array<double, 2>> pts;
+    for (int n : ids) pts.push_back(plane[f].to2d(net.nodes[n].position));
+    std::vector<double> cell;
+    const std::vector<VoronoiEdge> edges = voronoi_edges(plane[f], pts, 1e-12 * diag, cell);
+    // Pipe areas: the kite x_i, edge, x_j (w d / 2), plus the part of each
+    // end's cell that no kite covers (along the outline), shared among that
+    // node's pipes in proportion to their half kites: the pipes of a
+    // fracture then carry its whole area (its fluid volume in storage).
+    std::vector<double> length(edges.size()), kite(ids.size(), 0.0);
+    for (std::size_t k = 0; k < edges.size(); ++k) {
+      length[k] = norm(net.nodes[ids[edges[k].i]].position - net.nodes[ids[edges[k].j]].position);
+      kite[edges[k].i] += 0.25 * edges[k].width * length[k];
+      kite[edges[k].j] += 0.25 * edges[k].width * length[k];
+    }
+    for (std::size_t k = 0; k < edges.size(); ++k) {
+      const VoronoiEdge& v = edges[k];
+      if (!(length[k] > 0)) continue;
+      const double half = 0.25 * v.width * length[k];
+      double a = 2.0 * half;
+      for (int end : {v.i, v.j})
+        if (kite[end] > 0) a += std::max(0.0, cell[end] - kite[end]) * half / kite[end];
+      FlowSegment s;
+      s.a = ids[v.i];
+      s.b = ids[v.j];
+      s.length = length[k];
+      s.fracture = f;
+      s.width = v.width;
+      s.area = a;
+      net.segments.push_back(s);
+    }
+  }
+
+  // Faces and tips.
+  std::vector<int> degree(net.nodes.size(), 0);
+  for (const FlowSegment& s : net.segments) {
+    ++degree[s.a];
+    ++degree[s.b];
+  }
+  for (std::size_t i = 0; i < net.nodes.size(); ++i) {
+    FlowNode& n = net.nodes[i];
+    std::uint8_t s = side_none;
+    for (const Face& face : faces)
+      if (std::abs(n.position[face.axis] - face.value) <= tol) s |= face.side;
+    n.sides = s;
+    n.tip = degree[i] == 1 && s == side_none;
+    rep.boundary_nodes += s != side_none;
+    rep.tips += n.tip;
+  }
+  label_clusters(net);
+  return net;
+}
+
+}  // namespace hfdem
