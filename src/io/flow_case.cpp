@@ -233,6 +233,39 @@ FlowSettings default_flow_settings() {
   return s;
 }
 
+namespace {
+// All six faces at p = 0 (the 3-D default).
+FlowSettings default_flow_settings_3d() {
+  FlowSettings s;
+  for (BoundarySide side : {side_xmin, side_xmax, side_ymin, side_ymax, side_zmin, side_zmax})
+    s.sides.push_back({side, 0.0});
+  s.wells.clear();
+  return s;
+}
+
+bool box_is_3d(const DomainBox& b) { return b.hi.z > b.lo.z; }
+
+// `type: regular` with `normal`: parallel planes across a 3-D box.
+std::vector<Fracture3D> parse_regular_3d(const CaseNode& n, const DomainBox& domain, double aperture, int set) {
+  if (n.has("angle")) n.fail_key("angle", "give 'angle' (2-D lines) or 'normal' (3-D planes), not both");
+  if (!box_is_3d(domain))
+    n.fail_key("normal", "3-D planes need a 3-D domain: give domain.min and domain.max as [x, y, z] with max.z > min.z");
+  RegularPlanesSpec s;
+  s.normal = read_direction(n, "normal");
+  s.spacing = positive_length(n, "spacing");
+  const double count = norm(domain.hi - domain.lo) / s.spacing;
+  if (!(count <= 1e4))
+    n.fail_key("spacing", "this spacing gives about " + std::to_string(count) + " planes; the limit is 1e4");
+  s.offset = n.number_or("offset", 0.5 * s.spacing, dim::length);
+  n.require_nonnegative("offset", s.offset);
+  s.aperture = aperture;
+  s.set = set;
+  auto planes = regular_planes_3d(s, domain);
+  if (planes.empty()) n.fail("this set puts no plane inside the domain (spacing or offset too large)");
+  return planes;
+}
+}  // namespace
+
 
 DomainConfig parse_domain(CaseNode domain) {
   DomainConfig d;
@@ -279,6 +312,10 @@ FractureSet parse_fractures(CaseNode fractures, const DomainBox& domain, const s
         if (!inside_domain(made[i], domain))
           s.fail_key("file", "fracture " + std::to_string(i + 1) + " of " + file.string() +
                                  " lies entirely outside the domain");
+    } else if (type == "regular" && s.has("normal")) {
+      const auto planes = parse_regular_3d(s, domain, aperture_of(s, default_aperture), k);
+      f3.insert(f3.end(), planes.begin(), planes.end());
+      continue;
     } else {
       const double e = aperture_of(s, default_aperture);
       made = type == "regular" ? parse_regular(s, domain, e, k) : parse_stochastic(s, domain, e, k);
@@ -290,7 +327,7 @@ FractureSet parse_fractures(CaseNode fractures, const DomainBox& domain, const s
   return FractureSet(std::move(f2), std::move(f3));
 }
 
-FlowSettings parse_flow(CaseNode flow, const FluidProperties& fluid) {
+FlowSettings parse_flow(CaseNode flow, const FluidProperties& fluid, bool three_d) {
   FlowSettings s;
   s.key_path = flow.path();
   s.mark = flow.mark();
@@ -303,16 +340,24 @@ FlowSettings parse_flow(CaseNode flow, const FluidProperties& fluid) {
   s.network.snap_tolerance = flow.number_or("snap_tolerance", s.network.snap_tolerance);
   flow.require_range("snap_tolerance", s.network.snap_tolerance, 0.0, 1e-3);
 
+  const std::vector<BoundarySide> sides = three_d ? std::vector<BoundarySide>{side_xmin, side_xmax, side_ymin,
+                                                                              side_ymax, side_zmin, side_zmax}
+                                                   : std::vector<BoundarySide>{side_xmin, side_xmax, side_ymin,
+                                                                              side_ymax};
+  const std::string side_list = three_d ? "xmin, xmax, ymin, ymax, zmin, zmax" : "xmin, xmax, ymin, ymax";
   const auto b = flow.optional_child("boundary");
   if (!b) {
-    s.sides = default_flow_settings().sides;
+    s.sides = three_d ? default_flow_settings_3d().sides : default_flow_settings().sides;
   } else if (!b->is_map()) {
     if (flow.string("boundary") != "none")
-      flow.fail_key("boundary", "expected a map of sides (xmin, xmax, ymin, ymax) or 'none'");
+      flow.fail_key("boundary", "expected a map of sides (" + side_list + ") or 'none'");
   } else {
-    for (BoundarySide side : {side_xmin, side_xmax, side_ymin, side_ymax})
+    for (BoundarySide side : sides)
       if (b->has(side_name(side))) s.sides.push_back({side, pressure_value(*b, side_name(side), fluid)});
-    if (s.sides.empty()) b->fail("names no side; use xmin, xmax, ymin, ymax (or boundary: none)");
+    if (!three_d)
+      for (const char* z : {"zmin", "zmax"})
+        if (b->has(z)) b->fail_key(z, "a 2-D network has no z faces; use xmin, xmax, ymin, ymax");
+    if (s.sides.empty()) b->fail("names no side; use " + side_list + " (or boundary: none)");
   }
 
   if (const auto wells = flow.optional_child("wells")) {
@@ -321,6 +366,8 @@ FlowSettings parse_flow(CaseNode flow, const FluidProperties& fluid) {
       well.key_path = w.path();
       well.mark = w.mark();
       well.position = read_point(w, "position");
+      if (three_d && w.numbers("position", dim::length).size() != 3)
+        w.fail_key("position", "a well of a 3-D case needs a point [x, y, z]");
       const bool p = w.has("pressure"), h = w.has("head"), q = w.has("rate");
       if (int(p) + int(h) + int(q) != 1) w.fail("give exactly one of 'pressure', 'head' or 'rate'");
       if (q) {
@@ -334,8 +381,13 @@ FlowSettings parse_flow(CaseNode flow, const FluidProperties& fluid) {
           well.value = fluid.pressure_from_head(w.number("head", dim::length));
         }
       }
-      well.attach = w.choice_or("attach", {"node", "segment"}, "node") == "node" ? WellAttach::nearest_node
-                                                                                 : WellAttach::segment;
+      if (three_d) {
+        well.attach = w.choice_or("attach", {"node", "fracture"}, "fracture") == "node" ? WellAttach::nearest_node
+                                                                                       : WellAttach::fracture;
+      } else {
+        well.attach = w.choice_or("attach", {"node", "segment"}, "node") == "node" ? WellAttach::nearest_node
+                                                                                   : WellAttach::segment;
+      }
       s.wells.push_back(well);
     }
   }
@@ -372,6 +424,31 @@ TransientSettings parse_transient(CaseNode t) {
   return s;
 }
 
+namespace {
+// A 3-D case: a box with z, no 2-D fractures, no thickness, every fracture
+// with some part inside the box.
+void check_3d_case(const CaseNode& root, const CaseNode& fr, const FlowCaseConfig& c) {
+  const CaseNode domain = root.child("domain");
+  if (!box_is_3d(c.domain.box))
+    domain.fail_key("max", "3-D fractures need a 3-D domain: give min and max as [x, y, z] with max.z > min.z");
+  if (domain.has("thickness"))
+    domain.fail_key("thickness", "a 3-D domain has no thickness (each pipe carries its own width); remove it");
+  if (!c.fractures.fractures_2d().empty())
+    fr.fail("2-D fractures (points, angle, stochastic, csv) and 3-D fractures (discs, rectangles, regular sets "
+            "with a normal) cannot be mixed in one flow case");
+  const auto sets = fr.child("sets").items();
+  std::vector<int> index_in_set(sets.size(), 0);
+  for (const Fracture3D& f : c.fractures.fractures_3d()) {
+    const int k = f.set;
+    const int i = index_in_set[k]++;
+    if (fracture_area_in_box(f, c.domain.box) > 0) continue;
+    const CaseNode& set = sets[k];
+    if (set.has("fractures")) set.child("fractures").items()[i].fail("the fracture lies entirely outside the domain");
+    set.fail("fracture " + std::to_string(i + 1) + " of this set lies entirely outside the domain");
+  }
+}
+}  // namespace
+
 FlowCaseConfig parse_flow_case(CaseNode root) {
   FlowCaseConfig c;
   c.case_file = root.mark().file;
@@ -381,12 +458,12 @@ FlowCaseConfig parse_flow_case(CaseNode root) {
   const std::string base_dir = std::filesystem::path(c.case_file).parent_path().string();
   const CaseNode fr = root.child("fractures");
   c.fractures = parse_fractures(fr, c.domain.box, base_dir);
-  if (!c.fractures.fractures_3d().empty())
-    fr.fail("the flow network is built from 2-D fractures (points); 3-D discs and rectangles serve bond cutting");
+  c.three_d = !c.fractures.fractures_3d().empty();
+  if (c.three_d) check_3d_case(root, fr, c);
   if (const auto f = root.optional_child("flow")) {
-    c.flow = parse_flow(*f, c.fluid);
+    c.flow = parse_flow(*f, c.fluid, c.three_d);
   } else {
-    c.flow = default_flow_settings();
+    c.flow = c.three_d ? default_flow_settings_3d() : default_flow_settings();
     c.flow.mark = root.mark();
   }
   // Transient keys are read only with a transient section (the steady solve,
@@ -413,15 +490,34 @@ FlowCaseConfig load_flow_case(const std::string& path) {
 
 FlowProblem setup_flow_problem(const FlowCaseConfig& c) {
   FlowProblem p;
-  p.network = build_network_2d(c.fractures, c.domain.box, c.flow.network, &p.build);
-  if (p.network.nodes.empty())
-    throw InputError("fractures", {c.case_file, 0, 0}, "no fracture lies inside the domain: the network is empty");
-  const double tol = c.flow.network.snap_tolerance * c.domain.box.diagonal_xy();
-  for (const WellSpec& w : c.flow.wells) {
-    const int node = w.attach == WellAttach::segment ? insert_node_on_nearest_segment(p.network, w.position, tol)
-                                                     : nearest_node(p.network, w.position);
-    p.well_nodes.push_back(node);
-    p.well_distance.push_back(length_xy(p.network.nodes[node].position, w.position));
+  p.three_d = c.three_d;
+  if (c.three_d) {
+    Network3DOptions opt;
+    opt.snap_tolerance = c.flow.network.snap_tolerance;
+    for (const WellSpec& w : c.flow.wells)
+      if (w.attach == WellAttach::fracture) opt.points.push_back(w.position);
+    p.network = build_network_3d(c.fractures, c.domain.box, opt, &p.build3d);
+    if (p.network.nodes.empty())
+      throw InputError("fractures", {c.case_file, 0, 0},
+                       "no fracture meets another fracture or a face of the domain: the network has no node");
+    std::size_t on_fracture = 0;
+    for (const WellSpec& w : c.flow.wells) {
+      const int node = w.attach == WellAttach::fracture ? p.build3d.point_nodes[on_fracture++]
+                                                        : nearest_node_3d(p.network, w.position);
+      p.well_nodes.push_back(node);
+      p.well_distance.push_back(norm(p.network.nodes[node].position - w.position));
+    }
+  } else {
+    p.network = build_network_2d(c.fractures, c.domain.box, c.flow.network, &p.build);
+    if (p.network.nodes.empty())
+      throw InputError("fractures", {c.case_file, 0, 0}, "no fracture lies inside the domain: the network is empty");
+    const double tol = c.flow.network.snap_tolerance * c.domain.box.diagonal_xy();
+    for (const WellSpec& w : c.flow.wells) {
+      const int node = w.attach == WellAttach::segment ? insert_node_on_nearest_segment(p.network, w.position, tol)
+                                                       : nearest_node(p.network, w.position);
+      p.well_nodes.push_back(node);
+      p.well_distance.push_back(length_xy(p.network.nodes[node].position, w.position));
+    }
   }
   p.boundary = FlowBoundary(p.network.nodes.size());
   for (const SideCondition& s : c.flow.sides) fix_sides(p.boundary, p.network, s.side, s.pressure);
@@ -435,7 +531,7 @@ FlowProblem setup_flow_problem(const FlowCaseConfig& c) {
         throw InputError(w.key_path, w.mark,
                          "the well attaches to node " + std::to_string(node) +
                              ", which lies on a fixed-pressure side; in a transient run a well needs a free node "
-                             "(move it, or attach: segment)");
+                             "(move it, or " + std::string(c.three_d ? "attach: fracture" : "attach: segment") + ")");
       if (used[node] >= 0)
         throw InputError(w.key_path, w.mark,
                          "the well attaches to node " + std::to_string(node) + ", as does well " +

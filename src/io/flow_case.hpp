@@ -12,6 +12,7 @@
 #include "core/units.hpp"
 #include "flow/laws.hpp"
 #include "flow/network.hpp"
+#include "flow/network3d.hpp"
 #include "flow/solver.hpp"
 #include "flow/steady_flow.hpp"
 #include "fractures/fracture.hpp"
@@ -25,7 +26,10 @@ struct SideCondition {
 };
 
 enum class WellControl { pressure, rate };
-enum class WellAttach { nearest_node, segment };
+// nearest_node: the nearest node; segment (2-D): a new node on the nearest
+// segment; fracture (3-D): a new node on the nearest fracture, at its point
+// nearest to the well.
+enum class WellAttach { nearest_node, segment, fracture };
 
 struct WellSpec {
   Vec3 position;
@@ -70,7 +74,7 @@ struct TransientSettings {
 
 struct DomainConfig {
   DomainBox box;
-  double thickness = 1.0;  // W: out-of-plane thickness of the 2-D domain
+  double thickness = 1.0;  // W: out-of-plane thickness of the 2-D domain (1 in 3-D: the pipes carry their width)
 };
 
 struct FlowCaseConfig {
@@ -81,13 +85,18 @@ struct FlowCaseConfig {
   FlowSettings flow;
   std::optional<TransientSettings> transient;  // absent: steady flow
   std::string case_file;
+  // A 3-D case: the fractures are discs, rectangles or 3-D regular sets, the
+  // domain a box with z, the network the pipe network of flow/network3d.hpp.
+  bool three_d = false;
 };
 
 DomainConfig parse_domain(CaseNode domain);
 FluidProperties parse_fluid(CaseNode fluid);
 // `base_dir`: where relative CSV paths start (the case file's folder).
 FractureSet parse_fractures(CaseNode fractures, const DomainBox& domain, const std::string& base_dir);
-FlowSettings parse_flow(CaseNode flow, const FluidProperties& fluid);
+// `three_d`: the boundary may also name zmin and zmax (default: all six
+// faces at p = 0), wells take [x, y, z] and attach: node | fracture.
+FlowSettings parse_flow(CaseNode flow, const FluidProperties& fluid, bool three_d = false);
 TransientSettings parse_transient(CaseNode transient);
 
 // Parses units, domain, fluid, fractures and flow from the root. The caller
@@ -104,6 +113,8 @@ struct FlowProblem {
   FlowNetwork network;
   FlowBoundary boundary;
   NetworkBuildReport build;
+  bool three_d = false;
+  Network3DReport build3d;              // a 3-D case's network report
   std::vector<int> well_nodes;          // node of each well
   std::vector<double> well_distance;    // distance from the well position to its node
 };

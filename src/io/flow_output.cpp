@@ -46,9 +46,52 @@ std::ofstream open_out(const std::string& path) {
 
 std::string sides_text(std::uint8_t s) {
   std::string out;
-  for (BoundarySide b : {side_xmin, side_xmax, side_ymin, side_ymax})
+  for (BoundarySide b : {side_xmin, side_xmax, side_ymin, side_ymax, side_zmin, side_zmax})
     if (s & b) out += (out.empty() ? "" : "+") + std::string(side_name(b));
   return out;
+}
+
+// A well's position: [x, y] in 2-D, [x, y, z] in 3-D.
+nlohmann::json position_json(const Vec3& p, bool three_d) {
+  return three_d ? nlohmann::json{p.x, p.y, p.z} : nlohmann::json{p.x, p.y};
+}
+
+// The 3-D network's report for flow_summary.json.
+void add_3d_summary(nlohmann::json& j, const FlowProblem& problem, const FlowCaseConfig& cfg) {
+  const Network3DReport& r = problem.build3d;
+  j["dimension"] = 3;
+  j["fractures"] = cfg.fractures.fractures_3d().size();
+  j["fractures_outside"] = r.fractures_outside;
+  j["fractures_isolated"] = r.fractures_isolated;
+  j["fractures_single_node"] = r.fractures_single;
+  j["intersections"] = r.intersections;
+  j["face_traces"] = r.face_traces;
+  j["boundary_nodes"] = r.boundary_nodes;
+  j["tips"] = r.tips;
+}
+
+// The first line of the report: the network's size.
+std::string network_line(const FlowCaseConfig& cfg, const FlowProblem& problem) {
+  std::ostringstream s;
+  if (problem.three_d) {
+    const Network3DReport& r = problem.build3d;
+    s << "flow network (3-D pipes): " << problem.network.nodes.size() << " nodes (" << r.intersections
+      << " intersection traces, " << r.face_traces << " face traces, " << r.boundary_nodes << " on the faces, "
+      << r.tips << " tips), " << problem.network.segments.size() << " pipes; "
+      << cfg.fractures.fractures_3d().size() << " fractures, " << r.fractures_isolated.size()
+      << " isolated (no trace), " << r.fractures_single.size() << " with a single node\n";
+    if (!r.fractures_isolated.empty()) {
+      s << "isolated fractures (no intersection, no face; left out):";
+      for (std::size_t k = 0; k < r.fractures_isolated.size() && k < 20; ++k) s << ' ' << r.fractures_isolated[k];
+      if (r.fractures_isolated.size() > 20) s << " ...";
+      s << "\n";
+    }
+    return s.str();
+  }
+  s << "flow network: " << problem.network.nodes.size() << " nodes (" << problem.build.intersections
+    << " intersections, " << problem.build.boundary_nodes << " on the boundary, " << problem.build.tips
+    << " tips), " << problem.network.segments.size() << " segments";
+  return s.str();
 }
 
 }  // namespace
@@ -80,18 +123,21 @@ void write_nodes_csv(std::ostream& os, const FlowNetwork& net, const FlowBoundar
   }
 }
 
-void write_segments_csv(std::ostream& os, const FlowNetwork& net, const FlowSolution& sol) {
-  os << "id,node_a,node_b,length,aperture,conductance,flow,fracture\n";
+void write_segments_csv(std::ostream& os, const FlowNetwork& net, const FlowSolution& sol, bool with_width) {
+  os << "id,node_a,node_b,length,aperture,conductance,flow,fracture" << (with_width ? ",width,area\n" : "\n");
   for (std::size_t s = 0; s < net.segments.size(); ++s) {
     const FlowSegment& g = net.segments[s];
     os << s << ',' << g.a << ',' << g.b << ',' << Num{g.length} << ',' << Num{net.segment_aperture(s)} << ','
-       << Num{sol.conductance[s]} << ',' << Num{sol.balance.segment_flow[s]} << ',' << g.fracture << '\n';
+       << Num{sol.conductance[s]} << ',' << Num{sol.balance.segment_flow[s]} << ',' << g.fracture;
+    if (with_width) os << ',' << Num{g.width} << ',' << Num{g.fracture_area()};
+    os << '\n';
   }
 }
 
-void write_network_vtp(std::ostream& os, const FlowNetwork& net, const FlowBoundary& bc, const FlowSolution& sol) {
+void write_network_vtp(std::ostream& os, const FlowNetwork& net, const FlowBoundary& bc, const FlowSolution& sol,
+                       bool with_width) {
   const std::size_t n = net.nodes.size(), m = net.segments.size();
-  std::vector<double> xyz, aperture(n), initial(n), seg_aperture(m), length(m);
+  std::vector<double> xyz, aperture(n), initial(n), seg_aperture(m), length(m), width(m), area(m);
   std::vector<std::int32_t> cluster(n), fixed(n), sides(n), fracture(m);
   std::vector<std::int64_t> connectivity, offsets;
   for (std::size_t i = 0; i < n; ++i) {
@@ -108,6 +154,8 @@ void write_network_vtp(std::ostream& os, const FlowNetwork& net, const FlowBound
     offsets.push_back(static_cast<std::int64_t>(2 * (s + 1)));
     seg_aperture[s] = net.segment_aperture(s);
     length[s] = net.segments[s].length;
+    width[s] = net.segments[s].width;
+    area[s] = net.segments[s].fracture_area();
     fracture[s] = net.segments[s].fracture;
   }
   os << "<?xml version=\"1.0\"?>\n"
@@ -130,6 +178,10 @@ void write_network_vtp(std::ostream& os, const FlowNetwork& net, const FlowBound
   data_array(os, "Float64", "length", 1, length);
   data_array(os, "Float64", "conductance", 1, sol.conductance);
   data_array(os, "Int32", "fracture", 1, fracture);
+  if (with_width) {
+    data_array(os, "Float64", "width", 1, width);
+    data_array(os, "Float64", "area", 1, area);
+  }
   os << "      </CellData>\n      <Points>\n";
   data_array(os, "Float64", "Points", 3, xyz);
   os << "      </Points>\n      <Lines>\n";
@@ -172,13 +224,14 @@ void write_flow_outputs(const std::string& out_dir, const FlowCaseConfig& cfg, c
   }
   {
     auto f = open_out(out_dir + "/segments.csv");
-    write_segments_csv(f, net, sol);
+    write_segments_csv(f, net, sol, problem.three_d);
   }
   {
     auto f = open_out(out_dir + "/network.vtp");
-    write_network_vtp(f, net, problem.boundary, sol);
+    write_network_vtp(f, net, problem.boundary, sol, problem.three_d);
   }
   nlohmann::json j = flow_summary(net, sol);
+  if (problem.three_d) add_3d_summary(j, problem, cfg);
   j["units"] = cfg.units.name();
   j["case"] = cfg.case_file;
   nlohmann::json wells = nlohmann::json::array();
@@ -187,7 +240,7 @@ void write_flow_outputs(const std::string& out_dir, const FlowCaseConfig& cfg, c
     const WellSpec& w = cfg.flow.wells[k];
     const double rate = w.control == WellControl::rate ? w.value : sol.balance.boundary_flow[node];
     wells.push_back({{"node", node},
-                     {"position", {w.position.x, w.position.y}},
+                     {"position", position_json(w.position, problem.three_d)},
                      {"distance_to_node", problem.well_distance[k]},
                      {"control", w.control == WellControl::rate ? "rate" : "pressure"},
                      {"pressure", sol.pressure[node]},
@@ -267,7 +320,7 @@ nlohmann::json transient_summary(const FlowCaseConfig& cfg, const FlowProblem& p
   for (std::size_t k = 0; k < cfg.flow.wells.size(); ++k) {
     const WellSpec& w = cfg.flow.wells[k];
     wells.push_back({{"node", problem.well_nodes[k]},
-                     {"position", {w.position.x, w.position.y}},
+                     {"position", position_json(w.position, problem.three_d)},
                      {"distance_to_node", problem.well_distance[k]},
                      {"control", w.control == WellControl::rate ? "rate" : "pressure"},
                      {"state", well_state_name(flow.well_state(k))},
@@ -278,6 +331,7 @@ nlohmann::json transient_summary(const FlowCaseConfig& cfg, const FlowProblem& p
                      {"peak_time", flow.well_peak_time(k)}});
   }
   j["wells"] = wells;
+  if (problem.three_d) add_3d_summary(j, problem, cfg);
   return j;
 }
 
@@ -292,11 +346,11 @@ void write_transient_outputs(const std::string& out_dir, const FlowCaseConfig& c
   }
   {
     auto f = open_out(out_dir + "/segments.csv");
-    write_segments_csv(f, net, sol);
+    write_segments_csv(f, net, sol, problem.three_d);
   }
   {
     auto f = open_out(out_dir + "/network.vtp");
-    write_network_vtp(f, net, bc, sol);
+    write_network_vtp(f, net, bc, sol, problem.three_d);
   }
   auto f = open_out(out_dir + "/flow_summary.json");
   f << transient_summary(cfg, problem, flow, stats).dump(2) << '\n';
@@ -306,10 +360,8 @@ void print_transient_report(std::ostream& os, const FlowCaseConfig& cfg, const F
                             const TransientFlow& flow, const TransientRunStats& stats, const std::string& out_dir) {
   std::ostringstream s;
   s << std::setprecision(6);
-  s << "flow network: " << problem.network.nodes.size() << " nodes (" << problem.build.intersections
-    << " intersections, " << problem.build.boundary_nodes << " on the boundary, " << problem.build.tips
-    << " tips), " << problem.network.segments.size() << " segments, " << flow.boundary().fixed_count()
-    << " fixed nodes\n";
+  if (problem.three_d) s << network_line(cfg, problem) << "fixed nodes: " << flow.boundary().fixed_count() << "\n";
+  else s << network_line(cfg, problem) << ", " << flow.boundary().fixed_count() << " fixed nodes\n";
   s << "transient (" << cfg.transient->scheme << ", " << flow.solver().name() << "): " << stats.steps
     << " steps to t = " << flow.time() << ", dt " << stats.min_dt << " .. " << stats.max_dt << ", " << stats.solves
     << " solves, " << stats.factorizations << " factorisations, " << stats.switches << " well switches"
@@ -334,9 +386,7 @@ void print_flow_report(std::ostream& os, const FlowCaseConfig& cfg, const FlowPr
   const FlowBalance& b = sol.balance;
   std::ostringstream s;
   s << std::setprecision(6);
-  s << "flow network: " << problem.network.nodes.size() << " nodes (" << problem.build.intersections
-    << " intersections, " << problem.build.boundary_nodes << " on the boundary, " << problem.build.tips
-    << " tips), " << problem.network.segments.size() << " segments\n";
+  s << network_line(cfg, problem) << (problem.three_d ? "" : "\n");
   s << "clusters: " << r.clusters << ", isolated (not solved): " << r.clusters_isolated << " with "
     << r.nodes_isolated << " nodes\n";
   s << "solver " << r.solver << ": " << r.unknowns << " unknowns, " << r.fixed_nodes << " fixed nodes, "

@@ -18,12 +18,14 @@ struct FlowProblem;
 
 // id,x,y,z,pressure,head,aperture,cluster,fixed,initial_aperture,sides,boundary_flow
 void write_nodes_csv(std::ostream& os, const FlowNetwork& net, const FlowBoundary& bc, const FlowSolution& sol);
-// id,node_a,node_b,length,aperture,conductance,flow,fracture
-void write_segments_csv(std::ostream& os, const FlowNetwork& net, const FlowSolution& sol);
+// id,node_a,node_b,length,aperture,conductance,flow,fracture (with_width, a
+// 3-D pipe network: then also width,area).
+void write_segments_csv(std::ostream& os, const FlowNetwork& net, const FlowSolution& sol, bool with_width = false);
 // Points = nodes, lines = segments; PointData pressure, head, aperture,
 // initial_aperture, cluster, fixed, sides; CellData flow, aperture, length,
-// conductance, fracture.
-void write_network_vtp(std::ostream& os, const FlowNetwork& net, const FlowBoundary& bc, const FlowSolution& sol);
+// conductance, fracture (with_width: also width, area).
+void write_network_vtp(std::ostream& os, const FlowNetwork& net, const FlowBoundary& bc, const FlowSolution& sol,
+                       bool with_width = false);
 nlohmann::json flow_summary(const FlowNetwork& net, const FlowSolution& sol);
 
 // All four files into out_dir (which must exist); the summary also names the

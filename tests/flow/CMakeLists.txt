@@ -9,3 +9,7 @@ hfdem_test(test_flow_solver unit hfdem_flow test_flow_solver.cpp)
 hfdem_test(test_flow_case unit hfdem_flow test_flow_case.cpp)
 hfdem_test(test_transient verification hfdem_flow test_transient.cpp)
 hfdem_test(test_network3d verification hfdem_flow test_network3d.cpp)
+# 3-D cases through the case file and the command line (runs the hfdem
+# executable and tests/flow/read_network_vtp.py).
+hfdem_test(test_flow_case_3d unit hfdem_flow test_flow_case_3d.cpp)
+add_dependencies(test_flow_case_3d hfdem)

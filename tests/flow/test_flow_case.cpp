@@ -237,7 +237,7 @@ TEST(FlowCaseErrors, NameTheKeyPath) {
       {"unknown_root", h + grid + "flwo: {}\n", "flwo", "unknown key"},
       {"three_d", h + "fractures: {aperture: 1, sets: [{type: list, fractures: [{shape: disc, centre: [1, 1, 0], "
                       "normal: [0, 0, 1], radius: 1}]}]}\n",
-       "fractures", "2-D"},
+       "domain.max", "3-D domain"},
   };
   for (const Case& c : cases) {
     const InputError e = expect_input_error(c.text, c.name);
