@@ -252,26 +252,60 @@ std::vector<VoronoiEdge> voronoi_edges(const Plane2D& pl, const std::vector<std:
   const std::size_t m = p.size();
   area.assign(m, 0.0);
   std::map<std::pair<int, int>, std::pair<double, double>> w;  // (i<j) -> (from cell i, from cell j)
-  std::vector<int> order(m);
-  std::vector<double> dist(m);
+  // Points in a uniform grid of about one point per bin; each cell is clipped
+  // by the points of rings of bins around its own, ring by ring, until the
+  // next ring lies beyond twice the cell's reach (its bisectors then miss it).
+  double x0 = kInf, x1 = -kInf, y0 = kInf, y1 = -kInf;
+  auto grow = [&](const std::array<double, 2>& q) {
+    x0 = std::min(x0, q[0]);
+    x1 = std::max(x1, q[0]);
+    y0 = std::min(y0, q[1]);
+    y1 = std::max(y1, q[1]);
+  };
+  for (const auto& q : pl.poly) grow(q);
+  for (const auto& q : p) grow(q);
+  const double extent = std::max(x1 - x0, y1 - y0);
+  const double bin = std::max(std::sqrt(std::max((x1 - x0) * (y1 - y0), 1e-12 * extent * extent) /
+                                        static_cast<double>(m)),
+                              1e-9 * extent);
+  const int nx = std::max(1, static_cast<int>(std::ceil((x1 - x0) / bin))), ny = std::max(1, static_cast<int>(std::ceil((y1 - y0) / bin)));
+  auto bin_of = [&](const std::array<double, 2>& q) {
+    const int bx = std::clamp(static_cast<int>((q[0] - x0) / bin), 0, nx - 1);
+    const int by = std::clamp(static_cast<int>((q[1] - y0) / bin), 0, ny - 1);
+    return std::make_pair(bx, by);
+  };
+  std::vector<std::vector<int>> bins(static_cast<std::size_t>(nx) * static_cast<std::size_t>(ny));
+  for (std::size_t j = 0; j < m; ++j) {
+    const auto [bx, by] = bin_of(p[j]);
+    bins[static_cast<std::size_t>(by) * static_cast<std::size_t>(nx) + static_cast<std::size_t>(bx)].push_back(static_cast<int>(j));
+  }
   for (std::size_t i = 0; i < m; ++i) {
     Cell c;
     c.pts = pl.poly;
     c.label.assign(c.pts.size(), -1);
-    std::iota(order.begin(), order.end(), 0);
-    for (std::size_t j = 0; j < m; ++j) dist[j] = std::hypot(p[j][0] - p[i][0], p[j][1] - p[i][1]);
-    std::sort(order.begin(), order.end(),
-              [&](int a, int b) { return dist[a] < dist[b] || (dist[a] == dist[b] && a < b); });
-    double reach = kInf;  // max distance from p_i to a cell vertex
-    for (int j : order) {
-      if (j == static_cast<int>(i)) continue;
-      if (dist[j] > 2.0 * reach * (1 + 1e-12)) break;  // this bisector, and every later one, misses the cell
+    const auto [bx, by] = bin_of(p[i]);
+    auto clip_by = [&](int j) {
+      if (j == static_cast<int>(i) || c.pts.empty()) return;
       const std::array<double, 2> mid{0.5 * (p[i][0] + p[j][0]), 0.5 * (p[i][1] + p[j][1])};
       const std::array<double, 2> d{p[j][0] - p[i][0], p[j][1] - p[i][1]};
       clip_cell(c, mid, d, j);
+    };
+    for (int k = 0;; ++k) {
+      // Ring k: the bins at Chebyshev distance k from (bx, by).
+      for (int yy = by - k; yy <= by + k; ++yy) {
+        if (yy < 0 || yy >= ny) continue;
+        const bool edge_row = yy == by - k || yy == by + k;
+        for (int xx = bx - k; xx <= bx + k; xx += (edge_row || k == 0) ? 1 : 2 * k) {
+          if (xx < 0 || xx >= nx) continue;
+          for (int j : bins[static_cast<std::size_t>(yy) * static_cast<std::size_t>(nx) + static_cast<std::size_t>(xx)]) clip_by(j);
+        }
+      }
       if (c.pts.empty()) break;
-      reach = 0;
+      double reach = 0;
       for (const auto& x : c.pts) reach = std::max(reach, std::hypot(x[0] - p[i][0], x[1] - p[i][1]));
+      // Points beyond ring k lie at least k bins from p_i.
+      if (2.0 * reach < static_cast<double>(k) * bin * (1 - 1e-12)) break;
+      if (k > nx + ny) break;
     }
     area[i] = cell_area(c);
     for (std::size_t k = 0; k < c.pts.size(); ++k) {
@@ -410,11 +444,20 @@ FlowNetwork build_network_3d(const FractureSet& fractures, const DomainBox& box,
   }
 
   NodeMerger3D merger(tol, net.nodes);
+  std::vector<int> traces(nf, 0);  // traces (face and fracture) per fracture
   std::vector<std::pair<int, int>> node_fracture;  // (node, fracture)
   auto add_node = [&](const Vec3& p, std::initializer_list<int> on) {
     const int id = merger.node_at(p);
     for (int f : on) node_fracture.emplace_back(id, f);
     return id;
+  };
+  // The nodes of a trace a-b: its midpoint, or with pipe_spacing h > 0 the
+  // midpoints of its n = ceil(|b - a| / h) equal pieces.
+  const double h = options.pipe_spacing;
+  auto along = [&](const Vec3& a, const Vec3& b, auto&& emit) {
+    const double len = norm(b - a);
+    const long long n = h > 0 ? std::max(1LL, static_cast<long long>(std::ceil(len / h))) : 1;
+    for (long long k = 0; k < n; ++k) emit(a + (b - a) * ((static_cast<double>(k) + 0.5) / static_cast<double>(n)));
   };
 
   // Fracture-face traces.
@@ -423,9 +466,11 @@ FlowNetwork build_network_3d(const FractureSet& fractures, const DomainBox& box,
     for (const Face& face : faces) {
       const auto t = intersection_trace(fr[f], face.rect);
       if (!t || !(norm(t->second - t->first) > tol)) continue;
-      Vec3 mid = (t->first + t->second) * 0.5;
-      mid[face.axis] = face.value;
-      add_node(mid, {f});
+      ++traces[f];
+      along(t->first, t->second, [&](Vec3 q) {
+        q[face.axis] = face.value;
+        add_node(q, {f});
+      });
       ++rep.face_traces;
     }
 
@@ -446,10 +491,31 @@ FlowNetwork build_network_3d(const FractureSet& fractures, const DomainBox& box,
       if (!t) continue;
       const auto c = clip_segment_to_box(t->first, t->second, box);
       if (!c || !(norm(c->second - c->first) > tol)) continue;
-      add_node((c->first + c->second) * 0.5, {std::min(f, g), std::max(f, g)});
+      ++traces[f];
+      ++traces[g];
+      along(c->first, c->second, [&](const Vec3& q) { add_node(q, {std::min(f, g), std::max(f, g)}); });
       ++rep.intersections;
     }
   }
+
+  // Refinement: a square lattice of nodes of spacing h in each fracture's
+  // plane (its own frame), at least h/2 inside the clipped polygon (so that
+  // the nodes of a face trace, at most h apart, keep the face in their cells).
+  if (h > 0)
+    for (int f : inside) {
+      double u0 = kInf, u1 = -kInf, v0 = kInf, v1 = -kInf;
+      for (const auto& q : plane[f].poly) {
+        u0 = std::min(u0, q[0]);
+        u1 = std::max(u1, q[0]);
+        v0 = std::min(v0, q[1]);
+        v1 = std::max(v1, q[1]);
+      }
+      for (long long i = static_cast<long long>(std::ceil(u0 / h)); static_cast<double>(i) * h <= u1; ++i)
+        for (long long j = static_cast<long long>(std::ceil(v0 / h)); static_cast<double>(j) * h <= v1; ++j) {
+          const std::array<double, 2> q{static_cast<double>(i) * h, static_cast<double>(j) * h};
+          if (plane[f].contains(q, -0.5 * h)) add_node(plane[f].to3d(q), {f});
+        }
+    }
 
   // Extra points (wells): on the nearest fracture, and on every fracture through that point.
   for (const Vec3& p : options.points) {
@@ -499,10 +565,8 @@ FlowNetwork build_network_3d(const FractureSet& fractures, const DomainBox& box,
   // Pipes: Voronoi neighbours on each fracture.
   for (int f : inside) {
     const auto& ids = nodes_of[f];
-    if (ids.empty()) {
-      rep.fractures_isolated.push_back(f);
-      continue;
-    }
+    if (traces[f] == 0) rep.fractures_isolated.push_back(f);
+    if (ids.empty()) continue;
     if (ids.size() == 1) {
       rep.fractures_single.push_back(f);
       continue;

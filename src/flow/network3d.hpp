@@ -49,6 +49,12 @@ struct Network3DOptions {
   // of traces that cross at their midpoints, a well on a trace).
   double snap_tolerance = 1e-9;
   int disc_vertices = 96;  // polygon of a disc's outline (inscribed, area within 0.07 %)
+  // Refinement (0: off, one node per trace). With h > 0 each trace gets the
+  // midpoints of its ceil(length / h) equal pieces and each fracture a square
+  // lattice of spacing h (in its own frame, at least h/2 inside its polygon):
+  // the network converges to the two-point flux solution of the continuous
+  // fracture planes as h -> 0 (a check of the coarse network's resolution).
+  double pipe_spacing = 0.0;
   // Extra nodes (wells) put on the fracture nearest to each point, at the
   // point of it nearest to the point; merged with a node within the snap
   // tolerance. Their ids are in Network3DReport::point_nodes.
@@ -57,7 +63,7 @@ struct Network3DOptions {
 
 struct Network3DReport {
   std::vector<int> fractures_outside;   // no part inside the box
-  std::vector<int> fractures_isolated;  // inside, but with no trace (no node): carry no flow
+  std::vector<int> fractures_isolated;  // inside, but with no trace: no connection, carry no flow
   std::vector<int> fractures_single;    // with a single node: a dead end, no pipe
   int intersections = 0;                // fracture-fracture traces inside the box
   int face_traces = 0;                  // fracture-face traces

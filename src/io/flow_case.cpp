@@ -339,6 +339,12 @@ FlowSettings parse_flow(CaseNode flow, const FluidProperties& fluid, bool three_
   s.cg.max_iterations = static_cast<int>(it);
   s.network.snap_tolerance = flow.number_or("snap_tolerance", s.network.snap_tolerance);
   flow.require_range("snap_tolerance", s.network.snap_tolerance, 0.0, 1e-3);
+  if (flow.has("pipe_spacing")) {
+    if (!three_d) flow.fail_key("pipe_spacing", "refines a 3-D pipe network; a 2-D network has none");
+    s.pipe_spacing = flow.number("pipe_spacing", dim::length);
+    flow.require_nonnegative("pipe_spacing", s.pipe_spacing);
+    if (!std::isfinite(s.pipe_spacing)) flow.fail_key("pipe_spacing", "must be a finite length (0: off)");
+  }
 
   const std::vector<BoundarySide> sides = three_d ? std::vector<BoundarySide>{side_xmin, side_xmax, side_ymin,
                                                                               side_ymax, side_zmin, side_zmax}
@@ -462,6 +468,14 @@ FlowCaseConfig parse_flow_case(CaseNode root) {
   if (c.three_d) check_3d_case(root, fr, c);
   if (const auto f = root.optional_child("flow")) {
     c.flow = parse_flow(*f, c.fluid, c.three_d);
+    if (c.flow.pipe_spacing > 0) {
+      double nodes = 0;
+      for (const Fracture3D& fr3 : c.fractures.fractures_3d())
+        nodes += fracture_area_in_box(fr3, c.domain.box) / (c.flow.pipe_spacing * c.flow.pipe_spacing);
+      if (nodes > 2e6)
+        f->fail_key("pipe_spacing", "this spacing gives about " + std::to_string(nodes) +
+                                        " nodes; the limit is 2e6 (use a larger spacing)");
+    }
   } else {
     c.flow = c.three_d ? default_flow_settings_3d() : default_flow_settings();
     c.flow.mark = root.mark();
@@ -494,6 +508,7 @@ FlowProblem setup_flow_problem(const FlowCaseConfig& c) {
   if (c.three_d) {
     Network3DOptions opt;
     opt.snap_tolerance = c.flow.network.snap_tolerance;
+    opt.pipe_spacing = c.flow.pipe_spacing;
     for (const WellSpec& w : c.flow.wells)
       if (w.attach == WellAttach::fracture) opt.points.push_back(w.position);
     p.network = build_network_3d(c.fractures, c.domain.box, opt, &p.build3d);

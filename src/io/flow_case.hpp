@@ -51,6 +51,7 @@ struct FlowSettings {
   std::vector<SideCondition> sides;  // fixed-pressure sides
   std::vector<WellSpec> wells;
   NetworkOptions network;
+  double pipe_spacing = 0.0;  // 3-D: refinement of the pipe network (Network3DOptions::pipe_spacing), 0 = off
   std::string key_path = "flow";
   SourceMark mark;
 };

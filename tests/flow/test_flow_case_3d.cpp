@@ -157,6 +157,26 @@ TEST(FlowCase3D, TransientRunsOnA3DNetwork) {
   EXPECT_NEAR(j["injected_volume"].get<double>() / 1e-7, 1.0, 1e-12);
 }
 
+TEST(FlowCase3D, PipeSpacingRefinesTheExample) {
+  // flow.pipe_spacing through the case file: the example with h = 1 m. The
+  // refined network has more nodes, still balances to 1e-12, and carries
+  // more flow than the one-node-per-trace network (the coarse network
+  // underestimates the through-flow of this example: 1.842e-4 against
+  // 2.67e-4 m^3/s at h = 1 m and 2.76e-4 at h = 0.125 m, docs/flow.md);
+  // gates: the refined inflow within 5 % of 2.7e-4 and above 1.3 x coarse.
+  std::string text = read_text(std::string(HFDEM_SOURCE_DIR) + "/cases/flow_3d.yaml");
+  const std::string key = "  solver: ldlt\n";
+  ASSERT_NE(text.find(key), std::string::npos);
+  text.replace(text.find(key), key.size(), key + "  pipe_spacing: 1 m\n");
+  const nlohmann::json j = run_case("refined_example", text);
+  EXPECT_GT(j["nodes"].get<int>(), 1000);
+  EXPECT_LT(j["mass_balance_relative"].get<double>(), 1e-12);
+  const double q = j["total_inflow"].get<double>();
+  std::printf("example, pipe_spacing 1 m: %d nodes, inflow %.6g m^3/s\n", j["nodes"].get<int>(), q);
+  EXPECT_NEAR(q / 2.7e-4, 1.0, 0.05);
+  EXPECT_GT(q, 1.3 * 1.842e-4);
+}
+
 TEST(FlowCase3DErrors, NameTheKeyPath) {
   const std::string h = std::string(kSi) + "domain: {min: [0 m, 0 m, 0 m], max: [10 m, 10 m, 10 m]}\n";
   const std::string slab =
@@ -203,6 +223,12 @@ TEST(FlowCase3DErrors, NameTheKeyPath) {
                       "5 m], normal: [0, 0, 1], radius: 1 m}]}]}\n",
        "fractures", "no node"},
       {"unknown_face", h + one + "flow: {boundary: {top: 0 Pa}}\n", "flow.boundary", "names no side"},
+      {"pipe_spacing_2d", std::string(kSi) + "domain: {min: [0 m, 0 m], max: [10 m, 10 m]}\n"
+                          "fractures: {aperture: 0.1 mm, sets: [{type: regular, angle: 0, spacing: 1 m}]}\n"
+                          "flow: {pipe_spacing: 1 m}\n",
+       "flow.pipe_spacing", "3-D"},
+      {"pipe_spacing_negative", h + one + "flow: {pipe_spacing: -1 m}\n", "flow.pipe_spacing", "zero or positive"},
+      {"pipe_spacing_tiny", h + one + "flow: {pipe_spacing: 1 mm}\n", "flow.pipe_spacing", "limit"},
   };
   for (const Case& c : cases) {
     const InputError e = expect_input_error(c.text, c.name);

@@ -386,3 +386,64 @@ TEST(Network3D, TransientSteadyLimitAndStorageArea) {
   for (std::size_t i = 0; i < net.nodes.size(); ++i)
     EXPECT_NEAR(flow.pressure()[i], steady.pressure[i], 1e-10 * 1e4) << i;
 }
+
+TEST(Network3D, RefinementKeepsLinearFieldsExact) {
+  // pipe_spacing h: nodes every <= h along each trace and a lattice of
+  // spacing h at least h/2 inside each fracture. The grid of
+  // RegularGridGivesParallelPlatePermeability with h = 0.3 m (5593
+  // nodes): every cell is still a Voronoi cell and the face nodes (at most h
+  // apart) still own their faces, so the result is still exact: round-off
+  // over ~5000 unknowns, 1e-10 (measured 3e-14).
+  const DomainBox box{{0, 0, 0}, {5, 5, 5}};
+  const double e = 1e-4, dp = 1e4, L = 5.0;
+  std::vector<Fracture3D> f3;
+  for (int axis = 0; axis < 3; ++axis) {
+    Vec3 n{0, 0, 0};
+    n[axis] = 1;
+    const auto set = regular_planes_3d({n, 1.0, -1, e, axis}, box);
+    f3.insert(f3.end(), set.begin(), set.end());
+  }
+  Network3DOptions opt;
+  opt.pipe_spacing = 0.3;
+  const FlowNetwork net = build_network_3d(FractureSet({}, f3), box, opt);
+  ASSERT_GT(net.nodes.size(), 1500u);
+  FlowBoundary bc(net.nodes.size());
+  fix_sides(bc, net, side_xmin, dp);
+  fix_sides(bc, net, side_xmax, 0.0);
+  const FlowSolution sol = solve(net, bc);
+  const double q_exact = 2 * e * e * e / 12.0 * L * L * dp / (kWater.viscosity * L);
+  const double q = side_inflow(net, sol, side_xmin);
+  std::printf("refined grid: %zu nodes, Q relative error %.3g\n", net.nodes.size(), q / q_exact - 1);
+  EXPECT_NEAR(q / q_exact, 1.0, 1e-10);
+}
+
+TEST(Network3D, RefinementConvergesWhereTheFieldIsNotLinear) {
+  // A disc of radius 6 m centred in a 10 m x 10 m x 1 m box, in the plane
+  // z = 0.5: it crosses all four vertical faces along chords, so between
+  // xmin (p = dp) and xmax (0) the exact field is not linear and the
+  // one-node-per-trace network (4 nodes) is an approximation. With
+  // pipe_spacing h the network is the two-point flux scheme on a Voronoi
+  // mesh of the disc, which converges: h = 0.25 and 0.125 m (1561 and 6161
+  // nodes) agree to 1.1e-4 (gate 1e-3). The coarse network is 4.7 % low
+  // (gate: within 6 %; the cost of one node per trace for this shape).
+  const DomainBox box{{0, 0, 0}, {10, 10, 1}};
+  const double e = 1e-4, dp = 1e4;
+  const FractureSet fs({}, {Fracture3D::disc({5, 5, 0.5}, {0, 0, 1}, 6.0, e)});
+  auto q_of = [&](double h) {
+    Network3DOptions opt;
+    opt.pipe_spacing = h;
+    FlowNetwork net = build_network_3d(fs, box, opt);
+    FlowBoundary bc(net.nodes.size());
+    fix_sides(bc, net, side_xmin, dp);
+    fix_sides(bc, net, side_xmax, 0.0);
+    const FlowSolution sol = solve(net, bc);
+    EXPECT_LT(sol.balance.mass_balance_relative, 1e-12);
+    const double q = side_inflow(net, sol, side_xmin) / (transmissivity(e) * dp);
+    std::printf("disc, h = %g: %zu nodes, Q / (T dp) = %.10g\n", h, net.nodes.size(), q);
+    return q;
+  };
+  const double coarse = q_of(0.0), q1 = q_of(0.25), q2 = q_of(0.125);
+  EXPECT_NEAR(q1 / q2, 1.0, 1e-3);
+  EXPECT_NEAR(coarse / q2, 1.0, 0.06);
+  EXPECT_LT(coarse, q2);
+}
