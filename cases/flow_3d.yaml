@@ -39,6 +39,8 @@ fractures:
         - {shape: disc, centre: [10 m, 2 m, 10 m], normal: [0, 1, 0], radius: 1 m}   # isolated
 flow:
   solver: ldlt
+  # pipe_spacing: 1 m      # refine the network (docs/flow.md): 3241 nodes, inflow 2.67e-4 m^3/s
+                           # instead of 1.84e-4 with one node per trace
   boundary:
     xmin: {head: 10 m}
     xmax: {head: 0 m}

@@ -1,5 +1,6 @@
 #include "io/flow_output.hpp"
 
+#include <algorithm>
 #include <bit>
 #include <cmath>
 #include <cstdint>
@@ -190,6 +191,46 @@ void write_network_vtp(std::ostream& os, const FlowNetwork& net, const FlowBound
   os << "      </Lines>\n    </Piece>\n  </PolyData>\n</VTKFile>\n";
 }
 
+void write_fractures_vtp(std::ostream& os, const FractureSet& fractures, const DomainBox& box,
+                         const Network3DReport& report) {
+  std::vector<double> xyz, aperture, area;
+  std::vector<std::int32_t> index, set, isolated;
+  std::vector<std::int64_t> connectivity, offsets;
+  const auto& f3 = fractures.fractures_3d();
+  for (std::size_t f = 0; f < f3.size(); ++f) {
+    const std::vector<Vec3> poly = clip_fracture_to_box(f3[f], box);
+    if (poly.size() < 3) continue;
+    for (const Vec3& p : poly) {
+      connectivity.push_back(static_cast<std::int64_t>(xyz.size() / 3));
+      xyz.insert(xyz.end(), {p.x, p.y, p.z});
+    }
+    offsets.push_back(static_cast<std::int64_t>(connectivity.size()));
+    index.push_back(static_cast<std::int32_t>(f));
+    set.push_back(f3[f].set);
+    aperture.push_back(f3[f].aperture);
+    area.push_back(fracture_area_in_box(f3[f], box));
+    const auto& iso = report.fractures_isolated;
+    isolated.push_back(std::find(iso.begin(), iso.end(), static_cast<int>(f)) != iso.end() ? 1 : 0);
+  }
+  os << "<?xml version=\"1.0\"?>\n"
+     << "<VTKFile type=\"PolyData\" version=\"1.0\" byte_order=\"LittleEndian\" header_type=\"UInt64\">\n"
+     << "  <PolyData>\n"
+     << "    <Piece NumberOfPoints=\"" << xyz.size() / 3 << "\" NumberOfVerts=\"0\" NumberOfLines=\"0\" "
+     << "NumberOfStrips=\"0\" NumberOfPolys=\"" << offsets.size() << "\">\n"
+     << "      <CellData Scalars=\"aperture\">\n";
+  data_array(os, "Int32", "fracture", 1, index);
+  data_array(os, "Int32", "set", 1, set);
+  data_array(os, "Float64", "aperture", 1, aperture);
+  data_array(os, "Float64", "area", 1, area);
+  data_array(os, "Int32", "isolated", 1, isolated);
+  os << "      </CellData>\n      <Points>\n";
+  data_array(os, "Float64", "Points", 3, xyz);
+  os << "      </Points>\n      <Polys>\n";
+  data_array(os, "Int64", "connectivity", 1, connectivity);
+  data_array(os, "Int64", "offsets", 1, offsets);
+  os << "      </Polys>\n    </Piece>\n  </PolyData>\n</VTKFile>\n";
+}
+
 nlohmann::json flow_summary(const FlowNetwork& net, const FlowSolution& sol) {
   const SolveReport& r = sol.report;
   const FlowBalance& b = sol.balance;
@@ -231,7 +272,11 @@ void write_flow_outputs(const std::string& out_dir, const FlowCaseConfig& cfg, c
     write_network_vtp(f, net, problem.boundary, sol, problem.three_d);
   }
   nlohmann::json j = flow_summary(net, sol);
-  if (problem.three_d) add_3d_summary(j, problem, cfg);
+  if (problem.three_d) {
+    add_3d_summary(j, problem, cfg);
+    auto f = open_out(out_dir + "/fractures.vtp");
+    write_fractures_vtp(f, cfg.fractures, cfg.domain.box, problem.build3d);
+  }
   j["units"] = cfg.units.name();
   j["case"] = cfg.case_file;
   nlohmann::json wells = nlohmann::json::array();
@@ -352,6 +397,10 @@ void write_transient_outputs(const std::string& out_dir, const FlowCaseConfig& c
     auto f = open_out(out_dir + "/network.vtp");
     write_network_vtp(f, net, bc, sol, problem.three_d);
   }
+  if (problem.three_d) {
+    auto f = open_out(out_dir + "/fractures.vtp");
+    write_fractures_vtp(f, cfg.fractures, cfg.domain.box, problem.build3d);
+  }
   auto f = open_out(out_dir + "/flow_summary.json");
   f << transient_summary(cfg, problem, flow, stats).dump(2) << '\n';
 }
@@ -376,7 +425,8 @@ void print_transient_report(std::ostream& os, const FlowCaseConfig& cfg, const F
     s << "well " << k << ": node " << problem.well_nodes[k] << ", " << well_state_name(flow.well_state(k))
       << ", pressure " << flow.well_pressure(k) << " (peak " << flow.well_peak_pressure(k) << " at t = "
       << flow.well_peak_time(k) << "), rate " << flow.well_rate(k) << ", volume " << flow.well_volume(k) << "\n";
-  s << "wrote " << out_dir << "/{well_history.csv, nodes.csv, segments.csv, network.vtp, flow_summary.json}\n";
+  s << "wrote " << out_dir << "/{well_history.csv, nodes.csv, segments.csv, network.vtp, "
+    << (problem.three_d ? "fractures.vtp, " : "") << "flow_summary.json}\n";
   os << s.str();
 }
 
@@ -404,7 +454,8 @@ void print_flow_report(std::ostream& os, const FlowCaseConfig& cfg, const FlowPr
   if (r.isolated_source > 0) s << "warning: sources of total " << r.isolated_source << " lie in isolated clusters\n";
   s << "eq. 22: mean aperture ratio " << sol.ratios.mean_aperture << ", permeability ratio "
     << sol.ratios.permeability << "\n";
-  s << "wrote " << out_dir << "/{nodes.csv, segments.csv, network.vtp, flow_summary.json}\n";
+  s << "wrote " << out_dir << "/{nodes.csv, segments.csv, network.vtp, " << (problem.three_d ? "fractures.vtp, " : "")
+    << "flow_summary.json}\n";
   os << s.str();
 }
 

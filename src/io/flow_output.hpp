@@ -8,6 +8,7 @@
 
 #include "flow/boundary.hpp"
 #include "flow/network.hpp"
+#include "flow/network3d.hpp"
 #include "flow/steady_flow.hpp"
 #include "flow/transient.hpp"
 
@@ -27,6 +28,11 @@ void write_segments_csv(std::ostream& os, const FlowNetwork& net, const FlowSolu
 void write_network_vtp(std::ostream& os, const FlowNetwork& net, const FlowBoundary& bc, const FlowSolution& sol,
                        bool with_width = false);
 nlohmann::json flow_summary(const FlowNetwork& net, const FlowSolution& sol);
+// 3-D cases: the fractures clipped to the box as VTK XML PolyData polygons
+// (fractures.vtp); CellData fracture (index), set, aperture (e0), area,
+// isolated (1: no trace). Fractures outside the box are left out.
+void write_fractures_vtp(std::ostream& os, const FractureSet& fractures, const DomainBox& box,
+                         const Network3DReport& report);
 
 // All four files into out_dir (which must exist); the summary also names the
 // units and the wells.

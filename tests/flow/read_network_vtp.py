@@ -54,7 +54,31 @@ if not errors:
     ok = np.isfinite(qref)
     if np.max(np.abs(q[ok] - qref[ok])) > 1e-9 * max(np.max(np.abs(q[ok])), 1e-300):
         errors.append("segment flows are not C (p_a - p_b)")
+# 3-D cases: the clipped fracture polygons, one per fracture inside the box.
+if summary.get("dimension") == 3:
+    fr = vtk.vtkXMLPolyDataReader()
+    fr.SetFileName(os.path.join(out, "fractures.vtp"))
+    fr.Update()
+    poly = fr.GetOutput()
+    inside = summary["fractures"] - len(summary["fractures_outside"])
+    if poly.GetNumberOfPolys() != inside:
+        errors.append(f"fracture polygons {poly.GetNumberOfPolys()} != fractures inside {inside}")
+    else:
+        iso = vtk_to_numpy(poly.GetCellData().GetArray("isolated"))
+        ids = vtk_to_numpy(poly.GetCellData().GetArray("fracture"))
+        if sorted(ids[iso == 1].tolist()) != sorted(summary["fractures_isolated"]):
+            errors.append("isolated fractures in fractures.vtp differ from the summary")
+        area = vtk_to_numpy(poly.GetCellData().GetArray("area"))
+        # VTK's own polygon areas against ours
+        cells = vtk.vtkCellSizeFilter()
+        cells.SetInputData(poly)
+        cells.SetComputeArea(True)
+        cells.Update()
+        va = vtk_to_numpy(cells.GetOutput().GetCellData().GetArray("Area"))
+        if np.max(np.abs(va - area) / area) > 1e-9:
+            errors.append("fracture areas differ from VTK's")
 if errors:
     print("\n".join(errors))
     sys.exit(1)
-print(f"ok: {net.GetNumberOfPoints()} nodes, {net.GetNumberOfLines()} segments")
+extra = f", {poly.GetNumberOfPolys()} fracture polygons" if summary.get("dimension") == 3 else ""
+print(f"ok: {net.GetNumberOfPoints()} nodes, {net.GetNumberOfLines()} segments{extra}")

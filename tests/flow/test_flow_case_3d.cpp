@@ -240,14 +240,15 @@ TEST(FlowCase3DErrors, NameTheKeyPath) {
 TEST(FlowCli3D, ExampleRunsAndVtkReadsTheNetwork) {
   // The command line on cases/flow_3d.yaml: exit 0, the four outputs, and
   // VTK's own XML PolyData reader (python3-vtk9) agrees with nodes.csv and
-  // flow_summary.json (tests/flow/read_network_vtp.py). A bad 3-D case
+  // flow_summary.json, and reads fractures.vtp (a polygon per fracture,
+  // VTK's areas equal ours to 1e-9: tests/flow/read_network_vtp.py). A bad 3-D case
   // exits 2 naming the key and writes nothing.
   const fs::path out = scratch("cli") / "out";
   const Result r = run_exe("flow " + std::string(HFDEM_SOURCE_DIR) + "/cases/flow_3d.yaml --out " + out.string());
   ASSERT_EQ(r.status, 0) << r.output;
   EXPECT_NE(r.output.find("flow network (3-D pipes)"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("isolated fractures"), std::string::npos) << r.output;
-  for (const char* f : {"nodes.csv", "segments.csv", "network.vtp", "flow_summary.json"})
+  for (const char* f : {"nodes.csv", "segments.csv", "network.vtp", "fractures.vtp", "flow_summary.json"})
     EXPECT_TRUE(fs::exists(out / f)) << f;
   const std::string cmd = "/usr/bin/python3 " + std::string(HFDEM_SOURCE_DIR) + "/tests/flow/read_network_vtp.py " +
                           out.string() + " 2>&1";
