@@ -408,6 +408,57 @@ std::vector<Fracture3D> regular_planes_3d(const RegularPlanesSpec& spec, const D
   return out;
 }
 
+double mean_square_length(const LengthSpec& s) {
+  switch (s.law) {
+    case LengthLaw::constant: return s.value * s.value;
+    case LengthLaw::log_normal: return s.mean * s.mean + s.sd * s.sd;
+    case LengthLaw::power_law: {
+      // pdf ~ l^-a on [lo, hi]: E[l^2] = F(2 - a) / F(-a), F(k) = int l^k dl.
+      const double a = s.exponent, lo = s.min, hi = s.max;
+      auto F = [&](double k) {
+        return std::abs(k + 1.0) < 1e-12 ? std::log(hi / lo) : (std::pow(hi, k + 1) - std::pow(lo, k + 1)) / (k + 1);
+      };
+      return F(2.0 - a) / F(-a);
+    }
+  }
+  return s.value * s.value;
+}
+
+Vec3 sample_fisher(Rng& rng, const Vec3& mean, double kappa) {
+  const double u = rng.uniform(), phi = 2.0 * 3.14159265358979323846 * rng.uniform();
+  double c = kappa > 1e-8 ? 1.0 + std::log(u + (1.0 - u) * std::exp(-2.0 * kappa)) / kappa : 1.0 - 2.0 * u;
+  c = std::clamp(c, -1.0, 1.0);
+  const double sn = std::sqrt(std::max(0.0, 1.0 - c * c));
+  const Vec3 m = unit(mean);
+  const Vec3 helper = std::abs(m.x) < 0.9 ? Vec3{1, 0, 0} : Vec3{0, 1, 0};
+  const Vec3 a = unit(cross(m, helper)), b = cross(m, a);
+  return m * c + a * (sn * std::cos(phi)) + b * (sn * std::sin(phi));
+}
+
+std::vector<Fracture3D> stochastic_discs_3d(const StochasticDiscsSpec& spec, const DomainBox& box) {
+  const DomainBox r = spec.region.value_or(box);
+  const Vec3 ext = r.hi - r.lo;
+  const double volume = ext.x * ext.y * ext.z;
+  const double lambda = spec.measure == Density3D::p30
+                            ? spec.density * volume
+                            : spec.density * volume / (3.14159265358979323846 * mean_square_length(spec.radius));
+  Rng rng(spec.seed);
+  const long long n = sample_poisson(rng, lambda);
+  std::vector<Fracture3D> out;
+  out.reserve(static_cast<std::size_t>(std::max(0LL, n)));
+  for (long long k = 0; k < n; ++k) {
+    const Vec3 c{r.lo.x + ext.x * rng.uniform(), r.lo.y + ext.y * rng.uniform(), r.lo.z + ext.z * rng.uniform()};
+    const Vec3 normal = spec.orientation == Orientation3DLaw::fixed
+                            ? unit(spec.mean_normal)
+                            : sample_fisher(rng, spec.mean_normal,
+                                            spec.orientation == Orientation3DLaw::fisher ? spec.kappa : 0.0);
+    Fracture3D f = Fracture3D::disc(c, normal, sample_length(rng, spec.radius), spec.aperture);
+    f.set = spec.set;
+    out.push_back(f);
+  }
+  return out;
+}
+
 FlowNetwork build_network_3d(const FractureSet& fractures, const DomainBox& box, const Network3DOptions& options,
                              Network3DReport* report) {
   FlowNetwork net;

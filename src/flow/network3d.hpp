@@ -38,6 +38,7 @@
 #include <vector>
 
 #include "flow/network.hpp"
+#include "fractures/generators.hpp"
 
 namespace hfdem {
 
@@ -107,5 +108,33 @@ struct RegularPlanesSpec {
   int set = -1;
 };
 std::vector<Fracture3D> regular_planes_3d(const RegularPlanesSpec& spec, const DomainBox& box);
+
+// A stochastic set of discs (the Poisson disc model of Baecher et al. 1977):
+// centres uniform in the region (Poisson, N ~ Poisson(lambda) with lambda =
+// P30 V, or P32 V / E[pi r^2] for an area density P32, whole discs before
+// clipping), radii from a length law (constant, power law, log-normal; see
+// generators.hpp), unit normals fixed, uniform on the sphere, or Fisher
+// distributed about a mean pole (concentration kappa; Fisher 1953, sampled
+// by the inverse CDF of cos(theta): 1 + ln(u + (1 - u) e^(-2 kappa))/kappa).
+// The same spec (seed included) always gives the same discs.
+enum class Orientation3DLaw { fixed, uniform, fisher };
+enum class Density3D { p30, p32 };
+struct StochasticDiscsSpec {
+  Orientation3DLaw orientation = Orientation3DLaw::fixed;
+  Vec3 mean_normal{0, 0, 1};
+  double kappa = 0.0;
+  LengthSpec radius;
+  Density3D measure = Density3D::p30;
+  double density = 0.0;  // P30: centres per unit volume; P32: disc area per unit volume
+  double aperture = 0.0;
+  std::uint64_t seed = 1;
+  int set = -1;
+  std::optional<DomainBox> region;  // where the centres fall; default: the box
+};
+std::vector<Fracture3D> stochastic_discs_3d(const StochasticDiscsSpec& spec, const DomainBox& box);
+// E[r^2] of a length law (closed form), for P32.
+double mean_square_length(const LengthSpec& spec);
+// One Fisher-distributed unit vector about the unit vector `mean` (kappa = 0: uniform).
+Vec3 sample_fisher(Rng& rng, const Vec3& mean, double kappa);
 
 }  // namespace hfdem

@@ -264,6 +264,48 @@ std::vector<Fracture3D> parse_regular_3d(const CaseNode& n, const DomainBox& dom
   if (planes.empty()) n.fail("this set puts no plane inside the domain (spacing or offset too large)");
   return planes;
 }
+
+// `type: stochastic` with `density: {p30 | p32}`: Poisson discs in a 3-D box.
+std::vector<Fracture3D> parse_stochastic_3d(const CaseNode& n, const DomainBox& domain, double aperture, int set) {
+  const CaseNode d = n.child("density");
+  if (!box_is_3d(domain))
+    d.fail("p30 / p32 give discs in a 3-D domain: give domain.min and domain.max as [x, y, z] with max.z > min.z");
+  const bool p30 = d.has("p30"), p32 = d.has("p32");
+  if (p30 == p32 || d.has("p20") || d.has("p21"))
+    d.fail("give exactly one of 'p30' (discs per unit volume) or 'p32' (disc area per unit volume)");
+  StochasticDiscsSpec s;
+  s.seed = static_cast<std::uint64_t>(n.integer_or("seed", 1));
+  s.aperture = aperture;
+  s.set = set;
+  s.measure = p30 ? Density3D::p30 : Density3D::p32;
+  s.density = p30 ? d.number("p30", Dimension{-3, 0, 0}) : d.number("p32", per_length);
+  d.require_positive(p30 ? "p30" : "p32", s.density);
+  const CaseNode o = n.child("orientation");
+  const std::string law = o.choice_or("distribution", {"fixed", "uniform", "fisher"}, "fixed");
+  s.orientation = law == "fixed" ? Orientation3DLaw::fixed
+                  : law == "uniform" ? Orientation3DLaw::uniform
+                                     : Orientation3DLaw::fisher;
+  if (o.has("normal")) s.mean_normal = read_direction(o, "normal");
+  if (s.orientation == Orientation3DLaw::fisher) {
+    s.kappa = o.number("kappa");
+    o.require_nonnegative("kappa", s.kappa);
+  }
+  s.radius = parse_length(n.child("radius"));
+  if (auto r = n.optional_child("region")) {
+    s.region = read_box(*r);
+    if (!box_is_3d(*s.region)) r->fail_key("max", "a 3-D region needs min and max as [x, y, z] with max.z > min.z");
+  }
+  const DomainBox box = s.region.value_or(domain);
+  const Vec3 ext = box.hi - box.lo;
+  const double volume = ext.x * ext.y * ext.z;
+  const double expected =
+      p30 ? s.density * volume : s.density * volume / (3.14159265358979323846 * mean_square_length(s.radius));
+  if (expected > 1e6) d.fail("this density gives about " + std::to_string(expected) + " discs; the limit is 1e6");
+  auto discs = stochastic_discs_3d(s, domain);
+  std::erase_if(discs, [&](const Fracture3D& f) { return !(fracture_area_in_box(f, domain) > 0); });
+  if (discs.empty()) n.fail("this set puts no disc inside the domain");
+  return discs;
+}
 }  // namespace
 
 
@@ -312,6 +354,11 @@ FractureSet parse_fractures(CaseNode fractures, const DomainBox& domain, const s
         if (!inside_domain(made[i], domain))
           s.fail_key("file", "fracture " + std::to_string(i + 1) + " of " + file.string() +
                                  " lies entirely outside the domain");
+    } else if (type == "stochastic" && s.child("density").is_map() &&
+               (s.child("density").has("p30") || s.child("density").has("p32"))) {
+      const auto discs = parse_stochastic_3d(s, domain, aperture_of(s, default_aperture), k);
+      f3.insert(f3.end(), discs.begin(), discs.end());
+      continue;
     } else if (type == "regular" && s.has("normal")) {
       const auto planes = parse_regular_3d(s, domain, aperture_of(s, default_aperture), k);
       f3.insert(f3.end(), planes.begin(), planes.end());

@@ -177,6 +177,31 @@ TEST(FlowCase3D, PipeSpacingRefinesTheExample) {
   EXPECT_GT(q, 1.3 * 1.842e-4);
 }
 
+TEST(FlowCase3D, StochasticDiscNetworkRuns) {
+  // A stochastic DFN through the case file: two Poisson disc sets (Fisher
+  // about z, and uniform), P32 and P30, power-law and log-normal radii, in a
+  // 20 m cube with a head difference across x. It runs, balances (1e-12),
+  // reports its isolated fractures, and the same case gives the same network.
+  const std::string text = std::string(kSi) +
+      "domain: {min: [0 m, 0 m, 0 m], max: [20 m, 20 m, 20 m]}\n"
+      "fractures:\n  aperture: 0.1 mm\n  sets:\n"
+      "    - {type: stochastic, seed: 3, density: {p32: 0.4 m^-1}, orientation: {distribution: fisher, "
+      "normal: [0, 0, 1], kappa: 10}, radius: {distribution: power_law, exponent: 3, min: 1 m, max: 10 m}}\n"
+      "    - {type: stochastic, seed: 4, density: {p30: 0.004 m^-3}, orientation: {distribution: uniform}, "
+      "radius: {distribution: log_normal, mean: 3 m, sd: 1 m}, aperture: 0.05 mm}\n"
+      "flow: {boundary: {xmin: {head: 10 m}, xmax: {head: 0 m}}}\n";
+  const nlohmann::json j = run_case("stochastic", text), k = run_case("stochastic_again", text);
+  EXPECT_GT(j["fractures"].get<int>(), 30);
+  EXPECT_GT(j["intersections"].get<int>(), 20);
+  EXPECT_LT(j["mass_balance_relative"].get<double>(), 1e-12);
+  EXPECT_GT(j["total_inflow"].get<double>(), 0.0);
+  EXPECT_EQ(j["nodes"], k["nodes"]);
+  EXPECT_EQ(j["total_inflow"], k["total_inflow"]);
+  std::printf("stochastic DFN: %d fractures, %zu isolated, %d nodes, %d pipes, inflow %.4g m^3/s\n",
+              j["fractures"].get<int>(), j["fractures_isolated"].size(), j["nodes"].get<int>(),
+              j["segments"].get<int>(), j["total_inflow"].get<double>());
+}
+
 TEST(FlowCase3DErrors, NameTheKeyPath) {
   const std::string h = std::string(kSi) + "domain: {min: [0 m, 0 m, 0 m], max: [10 m, 10 m, 10 m]}\n";
   const std::string slab =
@@ -229,6 +254,19 @@ TEST(FlowCase3DErrors, NameTheKeyPath) {
        "flow.pipe_spacing", "3-D"},
       {"pipe_spacing_negative", h + one + "flow: {pipe_spacing: -1 m}\n", "flow.pipe_spacing", "zero or positive"},
       {"pipe_spacing_tiny", h + one + "flow: {pipe_spacing: 1 mm}\n", "flow.pipe_spacing", "limit"},
+      {"p30_in_2d", std::string(kSi) + "domain: {min: [0 m, 0 m], max: [10 m, 10 m]}\n"
+                    "fractures: {aperture: 0.1 mm, sets: [{type: stochastic, density: {p30: 0.01 m^-3}, "
+                    "orientation: {}, radius: {value: 1 m}}]}\n",
+       "fractures.sets[0].density", "3-D domain"},
+      {"p30_and_p32", h + "fractures: {aperture: 0.1 mm, sets: [{type: stochastic, density: {p30: 0.01 m^-3, "
+                          "p32: 1 m^-1}, orientation: {}, radius: {value: 1 m}}]}\n",
+       "fractures.sets[0].density", "exactly one"},
+      {"fisher_no_kappa", h + "fractures: {aperture: 0.1 mm, sets: [{type: stochastic, density: {p30: 0.01 m^-3}, "
+                              "orientation: {distribution: fisher}, radius: {value: 1 m}}]}\n",
+       "fractures.sets[0].orientation", "kappa"},
+      {"too_many_discs", h + "fractures: {aperture: 0.1 mm, sets: [{type: stochastic, density: {p30: 1e4 m^-3}, "
+                             "orientation: {}, radius: {value: 1 m}}]}\n",
+       "fractures.sets[0].density", "limit"},
   };
   for (const Case& c : cases) {
     const InputError e = expect_input_error(c.text, c.name);

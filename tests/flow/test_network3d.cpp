@@ -491,3 +491,67 @@ TEST(Network3D, VoronoiCellsTileEveryFracture) {
     }
   }
 }
+
+TEST(Network3D, StochasticDiscsCountsOrientationsAndRadii) {
+  // Poisson discs in a 10 m cube. (1) P30 = 0.02 /m^3: N ~ Poisson(20);
+  // over 400 seeds the mean count has standard error sqrt(20/400) = 0.22:
+  // gate 4 SE = 0.9. (2) P32 = 0.3 m^2/m^3 with power-law radii (exponent
+  // 3 on [1, 5] m): E[r^2] = F(-1)/F(-3) = ln 5 / ((1 - 1/25)/2) = 3.353 m^2,
+  // lambda = 0.3 * 1000 / (pi E[r^2]) = 28.5; the measured area per volume
+  // (whole discs) averaged over 400 seeds within 4 % (its relative SE is
+  // sqrt(E[A^2]/E[A]^2 / (400 lambda)) with E[r^4]/E[r^2]^2 = 25/11.24:
+  // 1.4 %, so 4 % is ~3 SE; measured -2.1 %). (3) Fisher, kappa
+  // = 20 about (1, 1, 0)/sqrt 2: E[cos theta] = coth(20) - 1/20 = 0.95 and
+  // Var = 1/kappa^2 - 1/sinh^2 = 0.0025; the mean of 4000 samples within
+  // 0.004 (5 SE). (4) The same seed gives the same discs.
+  const DomainBox box{{0, 0, 0}, {10, 10, 10}};
+  StochasticDiscsSpec s;
+  s.density = 0.02;
+  s.radius = {LengthLaw::constant, 1.0, 0, 0, 0, 0, 0};
+  s.aperture = 1e-4;
+  s.orientation = Orientation3DLaw::uniform;
+  double count = 0;
+  for (std::uint64_t seed = 1; seed <= 400; ++seed) {
+    s.seed = seed;
+    count += static_cast<double>(stochastic_discs_3d(s, box).size());
+  }
+  std::printf("P30 0.02: mean count %.4g (expected 20)\n", count / 400);
+  EXPECT_NEAR(count / 400, 20.0, 0.9);
+
+  StochasticDiscsSpec a;
+  a.measure = Density3D::p32;
+  a.density = 0.3;
+  a.radius = {LengthLaw::power_law, 0, 3.0, 1.0, 5.0, 0, 0};
+  a.aperture = 1e-4;
+  EXPECT_NEAR(mean_square_length(a.radius), std::log(5.0) / ((1 - 1.0 / 25) / 2), 1e-12);
+  double p32 = 0;
+  for (std::uint64_t seed = 1; seed <= 400; ++seed) {
+    a.seed = seed;
+    for (const Fracture3D& f : stochastic_discs_3d(a, box)) {
+      EXPECT_GE(f.half_u, 1.0);
+      EXPECT_LE(f.half_u, 5.0);
+      p32 += f.area() / 1000.0;
+    }
+  }
+  std::printf("P32 0.3: measured %.4g\n", p32 / 400);
+  EXPECT_NEAR(p32 / 400 / 0.3, 1.0, 0.04);
+
+  Rng rng(5);
+  const Vec3 m = Vec3{1, 1, 0} / std::sqrt(2.0);
+  double cos_sum = 0;
+  for (int k = 0; k < 4000; ++k) {
+    const Vec3 n = sample_fisher(rng, m, 20.0);
+    EXPECT_NEAR(norm(n), 1.0, 1e-12);
+    cos_sum += dot(n, m);
+  }
+  std::printf("Fisher kappa 20: mean cos %.5g (expected %.5g)\n", cos_sum / 4000, 1.0 / std::tanh(20.0) - 0.05);
+  EXPECT_NEAR(cos_sum / 4000, 1.0 / std::tanh(20.0) - 1.0 / 20.0, 0.004);
+
+  s.seed = 9;
+  const auto x = stochastic_discs_3d(s, box), y = stochastic_discs_3d(s, box);
+  ASSERT_EQ(x.size(), y.size());
+  for (std::size_t k = 0; k < x.size(); ++k) {
+    EXPECT_EQ(x[k].centre, y[k].centre);
+    EXPECT_EQ(x[k].normal, y[k].normal);
+  }
+}
