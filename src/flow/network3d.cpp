@@ -374,6 +374,7 @@ int nearest_node_3d(const FlowNetwork& net, const Vec3& p) {
 }
 
 std::vector<Fracture3D> regular_planes_3d(const RegularPlanesSpec& spec, const DomainBox& box) {
+  if (!(spec.spacing > 0) || !std::isfinite(spec.spacing)) return {};
   Vec3 n = unit(spec.normal);
   // Deterministic sign: the largest component positive.
   int big = 0;
@@ -425,7 +426,8 @@ double mean_square_length(const LengthSpec& s) {
 }
 
 Vec3 sample_fisher(Rng& rng, const Vec3& mean, double kappa) {
-  const double u = rng.uniform(), phi = 2.0 * 3.14159265358979323846 * rng.uniform();
+  const double u = 1.0 - rng.uniform();  // (0, 1]: the logarithm stays finite
+  const double phi = 2.0 * 3.14159265358979323846 * rng.uniform();
   double c = kappa > 1e-8 ? 1.0 + std::log(u + (1.0 - u) * std::exp(-2.0 * kappa)) / kappa : 1.0 - 2.0 * u;
   c = std::clamp(c, -1.0, 1.0);
   const double sn = std::sqrt(std::max(0.0, 1.0 - c * c));
