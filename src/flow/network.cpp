@@ -333,8 +333,17 @@ int insert_node_on_nearest_segment(FlowNetwork& net, const Vec3& p, double toler
   n.cluster = na.cluster;
   net.nodes.push_back(n);
   const int id = static_cast<int>(net.nodes.size()) - 1;
-  net.segments[best] = {seg.a, id, seg.length * t, seg.fracture, seg.width, seg.area * t};
-  net.segments.push_back({id, seg.b, seg.length * (1.0 - t), seg.fracture, seg.width, seg.area * (1.0 - t)});
+  // Both halves keep the segment's other fields (fracture, width); lengths
+  // and areas are split in proportion.
+  FlowSegment first = seg, second = seg;
+  first.b = id;
+  first.length = seg.length * t;
+  first.area = seg.area * t;
+  second.a = id;
+  second.length = seg.length * (1.0 - t);
+  second.area = seg.area * (1.0 - t);
+  net.segments[best] = first;
+  net.segments.push_back(second);
   return id;
 }
 
