@@ -86,8 +86,9 @@ struct FlowCaseConfig {
   FlowSettings flow;
   std::optional<TransientSettings> transient;  // absent: steady flow
   std::string case_file;
-  // A 3-D case: the fractures are discs, rectangles or 3-D regular sets, the
-  // domain a box with z, the network the pipe network of flow/network3d.hpp.
+  // A 3-D case: the fractures are discs, rectangles, 3-D regular sets or
+  // stochastic Poisson discs, the domain a box with z, the network the pipe
+  // network of flow/network3d.hpp.
   bool three_d = false;
 };
 
