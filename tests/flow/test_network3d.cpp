@@ -555,3 +555,51 @@ TEST(Network3D, StochasticDiscsCountsOrientationsAndRadii) {
     EXPECT_EQ(x[k].normal, y[k].normal);
   }
 }
+
+TEST(Network3D, RefinedFractureReproducesThiem) {
+  // VERIFICATION 16 on one 3-D fracture: the plane z = 1 across a 40 m x
+  // 40 m x 2 m box, e = 0.1 mm, its four edges on the faces at p = 0, a well
+  // injecting Q = 1e-6 m^3/s at the centre, pipe_spacing 0.5 m (6561
+  // nodes). Between interior radii r1 = 3 m and r2 = 9 m (6 and 18 spacings
+  // from the well) the mean pressure of the nodes of thin rings (+-0.3 m)
+  // follows Thiem, dp = Q (ln r2 - ln r1) / (2 pi T), T = e^3/(12 mu), with
+  // ln r averaged over each ring's nodes; the ring mean also removes the
+  // square boundary's correction (harmonic, cos 4 theta and up: its ring
+  // mean is its value at the centre). Tolerance 1 % (VERIFICATION.md);
+  // measured -2.3e-4, the lattice's O((h/r)^2) anisotropy.
+  const DomainBox box{{0, 0, 0}, {40, 40, 2}};
+  const double e = 1e-4, q = 1e-6;
+  const Fracture3D f = slab(2, {-1, -1, 1}, {41, 41, 1}, e);
+  Network3DOptions opt;
+  opt.pipe_spacing = 0.5;
+  opt.points = {{20, 20, 1}};
+  Network3DReport rep;
+  FlowNetwork net = build_network_3d(FractureSet({}, {f}), box, opt, &rep);
+  FlowBoundary bc(net.nodes.size());
+  fix_sides(bc, net, sides_all_3d, 0.0);
+  bc.add_source(rep.point_nodes[0], q);
+  const FlowSolution sol = solve(net, bc);
+  ASSERT_TRUE(sol.report.converged);
+  // Mean pressure and mean ln r of the nodes of a ring.
+  auto ring = [&](double r) {
+    double sum = 0, lnr = 0;
+    int n = 0;
+    for (std::size_t i = 0; i < net.nodes.size(); ++i) {
+      const double d = norm(net.nodes[i].position - Vec3{20, 20, 1});
+      if (std::abs(d - r) < 0.3) {
+        sum += sol.pressure[i];
+        lnr += std::log(d);
+        ++n;
+      }
+    }
+    EXPECT_GT(n, 8);
+    return std::make_pair(sum / n, lnr / n);
+  };
+  const auto [p1, l1] = ring(3.0);
+  const auto [p2, l2] = ring(9.0);
+  const double dp = p1 - p2;
+  const double thiem = q * (l2 - l1) / (2 * kPi * transmissivity(e));
+  std::printf("Thiem in 3-D: %zu nodes, dp(3 m, 9 m) = %.6g Pa, Thiem %.6g Pa, relative %.3g\n", net.nodes.size(), dp,
+              thiem, dp / thiem - 1);
+  EXPECT_NEAR(dp / thiem, 1.0, 0.01);
+}
