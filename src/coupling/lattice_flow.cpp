@@ -157,8 +157,8 @@ void LatticeFlow::start(Simulation& sim) {
     const auto& th = lattice_.throats[t];
     const int a = node_of_pore_[static_cast<std::size_t>(th.left)];
     // The throat's centre and (3-D) width: the face's centroid and its mean
-    // edge length; the conductance e^3 w / (12 mu L) is stored as a pipe of
-    // length L / w (the law's thickness is 1 in 3-D).
+    // edge length; the conductance is e^3 w / (12 mu L) (FlowSegment::width;
+    // the law's thickness is 1 in 3-D).
     Vec3 mid{};
     double width = 0;
     int pairs = 0;
@@ -189,7 +189,7 @@ void LatticeFlow::start(Simulation& sim) {
       net_.nodes.push_back(side);
     }
     s.length = std::max(s.length, 1e-6 * width);
-    if (nc == 4) s.length /= width;
+    if (nc == 4) s.width = width;
     s.aperture = 0.0;
     net_.segments.push_back(s);
     throat_of_seg_.push_back(static_cast<int>(t));

@@ -333,15 +333,24 @@ int insert_node_on_nearest_segment(FlowNetwork& net, const Vec3& p, double toler
   n.cluster = na.cluster;
   net.nodes.push_back(n);
   const int id = static_cast<int>(net.nodes.size()) - 1;
-  net.segments[best] = {seg.a, id, seg.length * t, seg.fracture};
-  net.segments.push_back({id, seg.b, seg.length * (1.0 - t), seg.fracture});
+  // Both halves keep the segment's other fields (fracture, width); lengths
+  // and areas are split in proportion.
+  FlowSegment first = seg, second = seg;
+  first.b = id;
+  first.length = seg.length * t;
+  first.area = seg.area * t;
+  second.a = id;
+  second.length = seg.length * (1.0 - t);
+  second.area = seg.area * (1.0 - t);
+  net.segments[best] = first;
+  net.segments.push_back(second);
   return id;
 }
 
 void segment_conductances(const FlowNetwork& net, const CubicLaw& law, std::vector<double>& out) {
   out.resize(net.segments.size());
   for (std::size_t s = 0; s < net.segments.size(); ++s)
-    out[s] = law.conductance(net.segment_aperture(s), net.segments[s].length);
+    out[s] = law.conductance(net.segment_aperture(s), net.segments[s].length) * net.segments[s].width;
 }
 
 ApertureRatios aperture_ratios(const FlowNetwork& net) {

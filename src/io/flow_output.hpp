@@ -8,6 +8,7 @@
 
 #include "flow/boundary.hpp"
 #include "flow/network.hpp"
+#include "flow/network3d.hpp"
 #include "flow/steady_flow.hpp"
 #include "flow/transient.hpp"
 
@@ -18,13 +19,20 @@ struct FlowProblem;
 
 // id,x,y,z,pressure,head,aperture,cluster,fixed,initial_aperture,sides,boundary_flow
 void write_nodes_csv(std::ostream& os, const FlowNetwork& net, const FlowBoundary& bc, const FlowSolution& sol);
-// id,node_a,node_b,length,aperture,conductance,flow,fracture
-void write_segments_csv(std::ostream& os, const FlowNetwork& net, const FlowSolution& sol);
+// id,node_a,node_b,length,aperture,conductance,flow,fracture (with_width, a
+// 3-D pipe network: then also width,area).
+void write_segments_csv(std::ostream& os, const FlowNetwork& net, const FlowSolution& sol, bool with_width = false);
 // Points = nodes, lines = segments; PointData pressure, head, aperture,
 // initial_aperture, cluster, fixed, sides; CellData flow, aperture, length,
-// conductance, fracture.
-void write_network_vtp(std::ostream& os, const FlowNetwork& net, const FlowBoundary& bc, const FlowSolution& sol);
+// conductance, fracture (with_width: also width, area).
+void write_network_vtp(std::ostream& os, const FlowNetwork& net, const FlowBoundary& bc, const FlowSolution& sol,
+                       bool with_width = false);
 nlohmann::json flow_summary(const FlowNetwork& net, const FlowSolution& sol);
+// 3-D cases: the fractures clipped to the box as VTK XML PolyData polygons
+// (fractures.vtp); CellData fracture (index), set, aperture (e0), area,
+// isolated (1: no trace). Fractures outside the box are left out.
+void write_fractures_vtp(std::ostream& os, const FractureSet& fractures, const DomainBox& box,
+                         const Network3DReport& report);
 
 // All four files into out_dir (which must exist); the summary also names the
 // units and the wells.
