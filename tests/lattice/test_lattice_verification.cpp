@@ -268,14 +268,15 @@ namespace {
 // The plate: a hexagonal lattice (as in the Sneddon test) with bonds of
 // tensile strength 2e-4 E (shear strength high: the crack runs in tension
 // along a row, the lattice direction 0 deg); the notch a0 = 6.75 d; the
-// fluid: viscosity 1e-6 E t0 (the pressure drop along the crack is < 1e-3 of
-// p: toughness-dominated), compressibility 2/E (stored volume c_f V p of the
+// fluid: viscosity 1e-9 E t0 (pipes of aperture >= 1e-3 d carry Q with a
+// pressure drop along the crack below 1e-3 of p: toughness-dominated; at
+// 1e-6 the well pressure was 10 x p_c, a viscous regime), compressibility 2/E (stored volume c_f V p of the
 // wet pores ~1 % of the crack volume, counted by the balance test of the
 // unit suite), no leak-off (residual aperture 0).
 // Tolerance 10 % on l over at least half a decade of time (the issue's).
 // Expected errors: the crack length is known to half a pore at each tip
 // (+-0.25 d on l >= 7 d: 4 % on l), it grows a bond at a time (steps of
-// 0.5 d), the finite plate (l / b <= 0.32: K up ~4 %, l up ~3 %), and the
+// 0.5 d), the finite plate (l / b <= 0.34: K up ~4 %, l up ~3 %), and the
 // lattice's K_Ic may depend on the crack length (a size effect the test
 // measures rather than assumes away).
 // ---------------------------------------------------------------------------
@@ -291,7 +292,7 @@ material:
   bond: {modulus: 1, stiffness_ratio: 2.5, criterion: strength, tensile_strength: 2.0e-4, shear_strength: 1.0e-2}
 damping: 0.7
 time: {end_time: 1}
-fluid: {viscosity: 1.0e-6, density: 1}
+fluid: {viscosity: 1.0e-9, density: 1}
 fractures:
   aperture: 0.001
   sets:
@@ -359,7 +360,7 @@ lattice_flow:
       if (++n % 20 == 0) std::printf("kgd t = %7.1f l = %6.2f l_kgd = %6.2f  p = %.4e\n", t, l, l_kgd,
                                       b->lattice->well_pressure(0));
     }
-    if (l > 16) break;
+    if (l > 17) break;
   }
   ASSERT_GT(t_first, 0) << "the crack never grew";
   std::printf("kgd: compared over t = %.1f .. %.1f (%.2f decades), worst |l / l_kgd - 1| = %.4f\n", t_first,
