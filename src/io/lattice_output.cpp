@@ -57,8 +57,9 @@ void write_lattice_vtp(std::ostream& os, const LatticeFlow& flow, const Simulati
     volume.push_back(std::nan(""));
   }
   const std::size_t lines = line_off.size();
+  const int nc = lat.corners();
   for (std::size_t k = 0; k < lat.pores.size(); ++k) {
-    for (std::int64_t id : lat.pores[k].particle) poly_conn.push_back(I(id));
+    for (int v = 0; v < nc; ++v) poly_conn.push_back(I(lat.pores[k].particle[static_cast<std::size_t>(v)]));
     poly_off.push_back(static_cast<std::int64_t>(poly_conn.size()));
     const auto n = static_cast<std::size_t>(flow.node_of_pore(k));
     pressure.push_back(flow.pressure()[n]);
@@ -71,20 +72,44 @@ void write_lattice_vtp(std::ostream& os, const LatticeFlow& flow, const Simulati
     broken.push_back(0);
   }
   os.precision(12);
+  auto cell_data = [&] {
+    ascii_array(os, "Float64", "pressure", 1, pressure);
+    ascii_array(os, "Int32", "wet", 1, wet);
+    ascii_array(os, "Float64", "pore_volume", 1, volume);
+    ascii_array(os, "Int32", "node", 1, node);
+    ascii_array(os, "Float64", "aperture", 1, aperture);
+    ascii_array(os, "Float64", "gap", 1, gap);
+    ascii_array(os, "Int32", "kind", 1, kind);
+    ascii_array(os, "Int32", "broken", 1, broken);
+  };
+  if (lat.dim == Dim::three) {  // UnstructuredGrid: crack lines (VTK_LINE), then tetrahedra (VTK_TETRA)
+    std::vector<std::int64_t> conn = line_conn, off = line_off;
+    for (std::int64_t c : poly_conn) conn.push_back(c);
+    for (std::int64_t o : poly_off) off.push_back(o + static_cast<std::int64_t>(line_conn.size()));
+    std::vector<std::uint8_t> types(lines, 3);
+    types.resize(lines + lat.pores.size(), 10);
+    os << "<?xml version=\"1.0\"?>\n"
+       << "<VTKFile type=\"UnstructuredGrid\" version=\"1.0\" byte_order=\"LittleEndian\" header_type=\"UInt64\">\n"
+       << "  <UnstructuredGrid>\n"
+       << "    <Piece NumberOfPoints=\"" << p.size() << "\" NumberOfCells=\"" << lines + lat.pores.size() << "\">\n"
+       << "      <CellData Scalars=\"pressure\">\n";
+    cell_data();
+    os << "      </CellData>\n      <Points>\n";
+    ascii_array(os, "Float64", "Points", 3, xyz);
+    os << "      </Points>\n      <Cells>\n";
+    ascii_array(os, "Int64", "connectivity", 1, conn);
+    ascii_array(os, "Int64", "offsets", 1, off);
+    ascii_array(os, "UInt8", "types", 1, types);
+    os << "      </Cells>\n    </Piece>\n  </UnstructuredGrid>\n</VTKFile>\n";
+    return;
+  }
   os << "<?xml version=\"1.0\"?>\n"
      << "<VTKFile type=\"PolyData\" version=\"1.0\" byte_order=\"LittleEndian\" header_type=\"UInt64\">\n"
      << "  <PolyData>\n"
      << "    <Piece NumberOfPoints=\"" << p.size() << "\" NumberOfVerts=\"0\" NumberOfLines=\"" << lines
      << "\" NumberOfStrips=\"0\" NumberOfPolys=\"" << lat.pores.size() << "\">\n"
      << "      <CellData Scalars=\"pressure\">\n";
-  ascii_array(os, "Float64", "pressure", 1, pressure);
-  ascii_array(os, "Int32", "wet", 1, wet);
-  ascii_array(os, "Float64", "pore_volume", 1, volume);
-  ascii_array(os, "Int32", "node", 1, node);
-  ascii_array(os, "Float64", "aperture", 1, aperture);
-  ascii_array(os, "Float64", "gap", 1, gap);
-  ascii_array(os, "Int32", "kind", 1, kind);
-  ascii_array(os, "Int32", "broken", 1, broken);
+  cell_data();
   os << "      </CellData>\n      <Points>\n";
   ascii_array(os, "Float64", "Points", 3, xyz);
   os << "      </Points>\n      <Lines>\n";

@@ -261,8 +261,8 @@ void RunWriter::snapshot(const Simulation& sim) {
     write_file_atomic(dir_ + "/" + nf, o.str());
     network_pvd_.add(sim.time, nf);
   }
-  if (lattice_ && lattice_->lattice().dim == Dim::two) {  // 3-D pores: not written yet
-    std::string lf = std::string("vtk/lattice_") + name + ".vtp";
+  if (lattice_) {
+    std::string lf = std::string("vtk/lattice_") + name + (lattice_->lattice().dim == Dim::two ? ".vtp" : ".vtu");
     std::ostringstream o;
     write_lattice_vtp(o, *lattice_, sim);
     write_file_atomic(dir_ + "/" + lf, o.str());

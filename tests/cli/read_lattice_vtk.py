@@ -1,7 +1,8 @@
 #!/usr/bin/python3
 """usage: read_lattice_vtk.py RUN_DIR
 
-Reads the last lattice-flow snapshot of an hfdem run (vtk/lattice_*.vtp) with
+Reads the last lattice-flow snapshot of an hfdem run (vtk/lattice_*.vtp in
+2-D, .vtu in 3-D) with
 VTK's own reader and checks it against summary.json: one triangle per pore,
 the pressures finite, the well's pore at the well pressure, wet pores as
 counted, crack lines for the cut and broken bonds. Exit 0 when all agree."""
@@ -19,14 +20,21 @@ summary = json.load(open(os.path.join(run, "summary.json")))
 flow = summary["flow"]
 root = ET.parse(os.path.join(run, "lattice.pvd")).getroot()
 last = root.find("Collection").findall("DataSet")[-1].get("file")
-r = vtk.vtkXMLPolyDataReader()
+three = last.endswith(".vtu")
+r = vtk.vtkXMLUnstructuredGridReader() if three else vtk.vtkXMLPolyDataReader()
 r.SetFileName(os.path.join(run, last))
 r.Update()
 d = r.GetOutput()
 fails = []
 if d.GetNumberOfPoints() != summary["particles"]:
     fails.append(f"points {d.GetNumberOfPoints()} != particles {summary['particles']}")
-polys, lines = d.GetNumberOfPolys(), d.GetNumberOfLines()
+if three:
+    types = [d.GetCellType(i) for i in range(d.GetNumberOfCells())]
+    polys, lines = types.count(vtk.VTK_TETRA), types.count(vtk.VTK_LINE)
+    if polys + lines != len(types) or types[:lines] != [vtk.VTK_LINE] * lines:
+        fails.append("cells are not lines then tetrahedra")
+else:
+    polys, lines = d.GetNumberOfPolys(), d.GetNumberOfLines()
 if polys != flow["pores"]:
     fails.append(f"polys {polys} != pores {flow['pores']}")
 cd = d.GetCellData()

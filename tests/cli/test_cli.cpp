@@ -160,6 +160,13 @@ TEST(Cli, LatticeRunWritesPoresAndCracksThatVtkReads) {
   std::string cmd = "/usr/bin/python3 " + kDir + "/read_lattice_vtk.py " + out.string() + " 2>&1";
   int st = std::system(cmd.c_str());
   EXPECT_TRUE(WIFEXITED(st) && WEXITSTATUS(st) == 0) << cmd;
+  // 3-D: the pores are tetrahedra in a .vtu.
+  fs::path out3 = scratch("lattice3d");
+  Result r3 = run("run " + kDir + "/lattice_small_3d.yaml --out " + out3.string() + " --quiet");
+  ASSERT_EQ(r3.status, 0) << r3.output;
+  std::string cmd3 = "/usr/bin/python3 " + kDir + "/read_lattice_vtk.py " + out3.string() + " 2>&1";
+  st = std::system(cmd3.c_str());
+  EXPECT_TRUE(WIFEXITED(st) && WEXITSTATUS(st) == 0) << cmd3;
   // A lattice run cannot be restarted yet: a clear error, exit 2.
   Result rs = run("run " + kDir + "/lattice_small.yaml --restart " + out.string() + "/checkpoints/x.chk --out " +
                   scratch("lattice_restart").string());
