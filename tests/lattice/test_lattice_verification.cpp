@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <numbers>
 #include <string>
@@ -90,8 +91,10 @@ lattice_flow:
     }
   ASSERT_GT(cut.size(), 40u);
   // Quasi-static: run until the opening at the centre has settled (its
-  // change over the last 1,000 of 6,000 steps below 0.5 %; local damping
-  // 0.7, ~30 wave transits of the plate).
+  // change over the last 1,000 of 12,000 steps below 0.5 %; local damping
+  // 0.7 relaxes the plate's slowest mode in ~10,000 steps: at 6,000 the
+  // opening is still 1 % short and rising; from 10,000 to 24,000 it moves
+  // by 3e-5 relative). SNEDDON_STEPS overrides the count.
   auto centre_opening = [&] {
     double w = 0, best = 1e300;
     for (auto [i, j] : cut) {
@@ -104,9 +107,11 @@ lattice_flow:
     return w;
   };
   double w_before = 0;
-  for (int s = 0; s < 6000; ++s) {
+  const int steps = std::getenv("SNEDDON_STEPS") ? std::atoi(std::getenv("SNEDDON_STEPS")) : 12000;
+  for (int s = 0; s < steps; ++s) {
     sim.step();
-    if (s == 4999) w_before = centre_opening();
+    if (s == steps - 1001) w_before = centre_opening();
+    if (s % 2000 == 1999) std::printf("sneddon step %d centre opening %.6e\n", s + 1, centre_opening());
   }
   const double settle = std::abs(centre_opening() / w_before - 1);
   std::printf("sneddon centre opening changed by %.2e over the last 1000 steps\n", settle);
