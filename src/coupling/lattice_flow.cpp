@@ -7,6 +7,7 @@
 #include <unordered_map>
 
 #include "core/error.hpp"
+#include "core/parallel.hpp"
 
 namespace hfdem {
 
@@ -241,7 +242,11 @@ void LatticeFlow::update_geometry(const Simulation& sim, bool all) {
   const Particles& p = sim.particles;
   auto I = [&](std::int64_t id) { return index_of_id_[static_cast<std::size_t>(id)]; };
   bool remap = false;
-  for (std::size_t e = 0; e < lattice_.edges.size(); ++e) {
+  const auto ne = static_cast<std::ptrdiff_t>(lattice_.edges.size());
+  // Each edge writes only its own entries: the same result on any thread count.
+#pragma omp parallel for schedule(static) reduction(|| : remap) if (ne > kParallelMin)
+  for (std::ptrdiff_t ie = 0; ie < ne; ++ie) {
+    const auto e = static_cast<std::size_t>(ie);
     const auto& ed = lattice_.edges[e];
     const std::size_t a = I(ed.a), b = I(ed.b);
     const double g = norm(p.x[a] - p.x[b]) - p.radius[a] - p.radius[b];
@@ -282,12 +287,15 @@ void LatticeFlow::update_geometry(const Simulation& sim, bool all) {
   }
   // Pore volumes: only the wet pores' matter (a dry pore's is computed when
   // it turns wet, in mark_wet), all of them at the start.
-  std::fill(node_volume_.begin(), node_volume_.end(), 0.0);
-  for (std::size_t k = 0; k < lattice_.pores.size(); ++k) {
-    const auto n = static_cast<std::size_t>(node_of_pore_[k]);
-    if (all || wet_[n]) pore_volume_[k] = pore_volume_now(k, p);
-    node_volume_[n] += pore_volume_[k];
+  const auto np = static_cast<std::ptrdiff_t>(lattice_.pores.size());
+#pragma omp parallel for schedule(static) if (np > kParallelMin)
+  for (std::ptrdiff_t ik = 0; ik < np; ++ik) {
+    const auto k = static_cast<std::size_t>(ik);
+    if (all || wet_[static_cast<std::size_t>(node_of_pore_[k])]) pore_volume_[k] = pore_volume_now(k, p);
   }
+  std::fill(node_volume_.begin(), node_volume_.end(), 0.0);
+  for (std::size_t k = 0; k < lattice_.pores.size(); ++k)  // serial: sums in pore order
+    node_volume_[static_cast<std::size_t>(node_of_pore_[k])] += pore_volume_[k];
 }
 
 double LatticeFlow::pore_volume_now(std::size_t k, const Particles& p) const {

@@ -146,7 +146,7 @@ namespace {
 // the flow block, and the injected volume is rate x time.
 TEST(Cli, LatticeRunWritesPoresAndCracksThatVtkReads) {
   fs::path out = scratch("lattice");
-  Result r = run("run " + kDir + "/lattice_small.yaml --out " + out.string() + " --quiet");
+  Result r = run("run " + kDir + "/lattice_small.yaml --threads 1 --out " + out.string() + " --quiet");
   ASSERT_EQ(r.status, 0) << r.output;
   EXPECT_TRUE(fs::exists(out / "lattice.pvd"));
   std::string header = slurp(out / "series.csv").substr(0, 600);
@@ -160,6 +160,10 @@ TEST(Cli, LatticeRunWritesPoresAndCracksThatVtkReads) {
   std::string cmd = "/usr/bin/python3 " + kDir + "/read_lattice_vtk.py " + out.string() + " 2>&1";
   int st = std::system(cmd.c_str());
   EXPECT_TRUE(WIFEXITED(st) && WEXITSTATUS(st) == 0) << cmd;
+  // The same run on two threads: the same series, bit for bit.
+  fs::path out2 = scratch("lattice_2threads");
+  ASSERT_EQ(run("run " + kDir + "/lattice_small.yaml --quiet --threads 2 --out " + out2.string()).status, 0);
+  EXPECT_EQ(slurp(out / "series.csv"), slurp(out2 / "series.csv"));
   // 3-D: the pores are tetrahedra in a .vtu.
   fs::path out3 = scratch("lattice3d");
   Result r3 = run("run " + kDir + "/lattice_small_3d.yaml --out " + out3.string() + " --quiet");
