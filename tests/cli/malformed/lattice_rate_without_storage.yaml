@@ -1,0 +1,10 @@
+name: small
+dimension: 2
+units: normalised
+particles: {packing: hex, nx: 8, ny: 8, radius: 0.5, radius_range: [0.998, 0.998]}
+material: {density: 1, modulus: 1, bond: {criterion: none}}
+damping: 0.7
+time: {steps: 20}
+fluid: {viscosity: 1, density: 1}
+lattice_flow:
+  wells: [{position: [4, 3], rate: 1.0e-3}]
