@@ -27,7 +27,8 @@ std::size_t compute_bond_forces(Bonds& b, const Particles& p, double dt, double 
     Vec3 dus = tangential(vc, g.n) * dt;
     Vec3 dtheta = (p.w[j] - p.w[i]) * dt;
     ParallelBondLaw law{b.kn[k], b.ks[k]};
-    BondState s = law.evaluate(b.state[k], b.section[k], g.n, g.dist, b.L0[k], dus, dtheta);
+    const bool strain = b.limits[k].criterion == BreakCriterion::strain;
+    BondState s = law.evaluate(b.state[k], b.section[k], g.n, g.dist, b.L0[k], dus, dtheta, strain);
     BondStatus st = check_failure(s, b.section[k], b.limits[k], g.dist, b.L0[k]);
     b.state[k] = s;
     if (st != BondStatus::intact) {

@@ -42,11 +42,14 @@ struct ParallelBondLaw {
   // distance, L0 length at formation, dus shear displacement increment,
   // dtheta relative rotation increment (of j relative to i). 2-D passes
   // J = 0, which drops the twist.
+  // with_us: carry the accumulated shear displacement us as well (only the
+  // strain criterion reads it; under the strength criterion it keeps its
+  // previous value, which saves a rotation: 1 division, 1 square root).
   BondState evaluate(const BondState& prev, const BondSection& s, const Vec3& n, double dist, double L0,
-                     const Vec3& dus, const Vec3& dtheta) const {
+                     const Vec3& dus, const Vec3& dtheta, bool with_us = true) const {
     BondState b;
     b.fn = kn * s.A * (L0 - dist);
-    b.us = rotate_into_plane(prev.us, n) + dus;
+    b.us = with_us ? rotate_into_plane(prev.us, n) + dus : prev.us;
     b.fs = rotate_into_plane(prev.fs, n) - dus * (ks * s.A);
     double dtn = dot(dtheta, n);
     b.mn = prev.mn - ks * s.J * dtn;
@@ -71,9 +74,11 @@ struct BondLimits {
   double shear = 0;    // tau_c (stress) or eps_s (strain)
 };
 
-// Returns intact, or the mode of failure for this state.
-inline BondStatus check_failure(const BondState& b, const BondSection& s, const BondLimits& lim, double dist,
-                                double L0) {
+// The ratios to the limits and the decision, as defined (divisions by the
+// limits). check_failure gives the same answer and only calls this when its
+// quick test cannot decide.
+inline BondStatus check_failure_ratios(const BondState& b, const BondSection& s, const BondLimits& lim, double dist,
+                                       double L0) {
   double rt = 0, rs = 0;  // ratios to the limits
   if (lim.criterion == BreakCriterion::strength) {
     double sigma = -b.fn / s.A + norm(b.ms) * s.R / s.I;
@@ -86,6 +91,59 @@ inline BondStatus check_failure(const BondState& b, const BondSection& s, const 
   }
   if (rt < 1 && rs < 1) return BondStatus::intact;
   return rt >= rs ? BondStatus::broken_tension : BondStatus::broken_shear;
+}
+
+namespace detail {
+// A limit times a section property that the quick test may compare with:
+// positive, a normal number far from underflow, and finite.
+inline bool usable_scale(double v) { return v > 1e-250 && v <= 1.7976931348623157e308; }
+}  // namespace detail
+
+// Returns intact, or the mode of failure for this state.
+//
+// Quick test without divisions (the default "unbreakable" limits, 1e300,
+// made the quotients sigma / sigma_c subnormal for every lightly loaded
+// bond, and each subnormal result costs a slow assist): the stresses are
+// compared with the limits multiplied through by the (positive) section
+// properties, with a relative margin of 1e-12,
+//   strength:  -Fn I + |Ms| R A + e < (1 - 1e-12) sigma_c A I,  e = 1e-13 (|Fn I| + |Ms| R A)
+//              |Fs| J + |Mn| R A     < (1 - 1e-12) tau_c A J    (3-D; 2-D: |Fs| < (1 - 1e-12) tau_c A)
+//   strain:    d - L0 < (1 - 1e-12) eps_t L0,  |Us| < (1 - 1e-12) eps_s L0.
+// The margin exceeds the rounding errors of both forms by orders of
+// magnitude (e covers the cancellation of the two terms of sigma), so when
+// the quick test says intact, the ratios above are below 1 as well. Anything
+// else (near or over a limit, zero, negative, tiny or non-finite limits or
+// sections, NaN) goes to check_failure_ratios: the decisions, and so the
+// results, are bit for bit those of the ratios.
+inline BondStatus check_failure(const BondState& b, const BondSection& s, const BondLimits& lim, double dist,
+                                double L0) {
+  constexpr double keep = 1 - 1e-12;
+  if (lim.criterion == BreakCriterion::strength) {
+    const double AI = s.A * s.I;
+    const double tAI = lim.tension * AI;
+    const double sA = lim.shear * s.A;
+    if (s.A > 0 && s.I > 0 && lim.tension > 1e-250 && lim.shear > 1e-250 && detail::usable_scale(tAI) &&
+        detail::usable_scale(sA)) {
+      const double a = b.fn * s.I;
+      const double bm = norm(b.ms) * s.R * s.A;
+      const double e = 1e-13 * (std::abs(a) + bm);
+      const bool tension_ok = bm - a + e < keep * tAI;
+      bool shear_ok;
+      if (s.J > 0) {
+        const double sAJ = sA * s.J;
+        shear_ok = detail::usable_scale(sAJ) && norm(b.fs) * s.J + std::abs(b.mn) * s.R * s.A < keep * sAJ;
+      } else {
+        shear_ok = norm(b.fs) < keep * sA;
+      }
+      if (tension_ok && shear_ok) return BondStatus::intact;
+    }
+  } else {
+    const double tL = lim.tension * L0, sL = lim.shear * L0;
+    if (L0 > 0 && lim.tension > 1e-250 && lim.shear > 1e-250 && detail::usable_scale(tL) && detail::usable_scale(sL) &&
+        dist - L0 < keep * tL && norm(b.us) < keep * sL)
+      return BondStatus::intact;
+  }
+  return check_failure_ratios(b, s, lim, dist, L0);
 }
 
 }  // namespace hfdem

@@ -78,3 +78,53 @@ TEST(Newton3, BondedLatticeForcesSumToZero) {
   EXPECT_LT(norm(F), 1e-15);
   EXPECT_LT(norm(M), 1e-13);
 }
+
+// The division-free quick test of check_failure must decide exactly as the
+// ratios to the limits do (check_failure_ratios), for states far from, near
+// and beyond the limits, both criteria, 2-D (J = 0) and 3-D sections, and
+// the default "unbreakable" limits (1e300), zero and negative limits.
+TEST(BondFailure, QuickTestDecidesAsTheRatios) {
+  hfdem::Rng rng(4242);
+  auto u = [&](double lo, double hi) { return lo + (hi - lo) * rng.uniform(); };
+  auto vec = [&](double s) { return Vec3{s * u(-1, 1), s * u(-1, 1), s * u(-1, 1)}; };
+  std::size_t near = 0, intact = 0, broken = 0;
+  for (int it = 0; it < 200000; ++it) {
+    const bool three = it % 2 == 0;
+    const double R = u(0.1, 2.0) * (it % 7 == 0 ? 1e-3 : 1.0);
+    BondSection s;
+    s.R = R;
+    s.A = three ? std::numbers::pi * R * R : 2 * R;
+    s.I = three ? std::numbers::pi * R * R * R * R / 4 : 2 * R * R * R / 3;
+    s.J = three ? 2 * s.I : 0;
+    BondLimits lim;
+    lim.criterion = it % 3 == 0 ? BreakCriterion::strain : BreakCriterion::strength;
+    const int kind = it % 11;
+    lim.tension = kind == 0 ? 1e300 : (kind == 1 ? 0.0 : (kind == 2 ? -1e-3 : u(1e-4, 1e-2)));
+    lim.shear = kind == 3 ? 1e300 : u(1e-4, 1e-2);
+    const double L0 = u(0.5, 2.5) * R;
+    // Loads scaled so that a good share of the states sits near a limit;
+    // some at exactly the limit (ratio 1 in the ratio form).
+    const double load = lim.criterion == BreakCriterion::strength ? std::abs(lim.tension) + 1e-3 : 1e-3;
+    const double sc = std::pow(10.0, u(-4, 1)) * load;
+    BondState b;
+    b.fn = sc * s.A * u(-1.2, 1.2) * (it % 13 == 0 ? 1e4 : 1.0);
+    b.fs = vec(sc * s.A);
+    b.mn = three ? sc * s.J / R * u(-1, 1) : 0.0;
+    b.ms = vec(sc * s.I / R);
+    if (!three) {
+      b.fs.z = 0;
+      b.ms.x = b.ms.y = 0;
+    }
+    b.us = vec(sc * L0);
+    double dist = L0 * (1 + u(-1.5, 1.5) * sc);
+    if (it % 17 == 0 && lim.criterion == BreakCriterion::strain && lim.tension > 0) dist = L0 + lim.tension * L0;
+    const BondStatus quick = check_failure(b, s, lim, dist, L0);
+    const BondStatus ref = check_failure_ratios(b, s, lim, dist, L0);
+    ASSERT_EQ(quick, ref) << "iteration " << it;
+    (ref == BondStatus::intact ? intact : broken)++;
+    if (sc > 0.5 * load && sc < 2 * load) ++near;
+  }
+  EXPECT_GT(intact, 10000u);
+  EXPECT_GT(broken, 10000u);
+  EXPECT_GT(near, 10000u);
+}
