@@ -7,6 +7,11 @@
 //   a(t+dt)   = (F + F_d)/m
 //   v(t+dt)   = v_half + a(t+dt) dt/2          (second_half)
 // Spheres and discs have isotropic inertia, so omega' = M/I.
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+
+#include "core/parallel.hpp"
 #include "particles/particles.hpp"
 
 namespace hfdem {
@@ -22,6 +27,12 @@ void verlet_first_half(Particles& p, double dt);
 // Returns the index of the first particle that moved more than its radius
 // in this step or holds a non-finite value, or -1.
 std::ptrdiff_t verlet_second_half(Particles& p, const IntegratorParams& ip);
+// The same, with the resultant force and moment of each particle set first
+// by forces(i) (which writes p.f[i] and p.m[i]) in the same pass: the
+// gather of the interactions fused with the integration, one sweep over
+// the particles instead of two.
+template <class Forces>
+std::ptrdiff_t verlet_second_half(Particles& p, const IntegratorParams& ip, Forces&& forces);
 
 // a = (F + F_d)/m and alpha = (M + M_d)/I from the current forces, without
 // touching the velocities (the initial state of a run).
@@ -30,6 +41,50 @@ void update_accelerations(Particles& p, const IntegratorParams& ip);
 // Local damping of one component (eq. 1).
 inline double damped(double f, double v, double alpha) {
   return f - alpha * std::abs(f) * (v > 0 ? 1.0 : (v < 0 ? -1.0 : 0.0));
+}
+
+namespace detail {
+// a and alpha of particle i from its forces, gravity and local damping.
+inline void accelerate(Particles& p, const IntegratorParams& ip, std::size_t i, bool two) {
+  Vec3 F = p.f[i] + p.f_ext[i] + ip.gravity * p.mass[i];
+  Vec3 M = p.m[i];
+  if (two) {
+    F.z = 0;
+    M.x = M.y = 0;
+  }
+  if (ip.damping > 0)
+    for (int d = 0; d < 3; ++d) {
+      F[d] = damped(F[d], p.v[i][d], ip.damping);
+      M[d] = damped(M[d], p.w[i][d], ip.damping);
+    }
+  p.a[i] = (p.fixed[i] & fix_translation) ? Vec3{} : F / p.mass[i];
+  p.alpha[i] = (p.fixed[i] & fix_rotation) ? Vec3{} : M / p.inertia[i];
+}
+
+// Second half-kick of particle i; false when it moved more than its radius
+// in this step or holds a non-finite value.
+inline bool kick_second_half(Particles& p, std::size_t i, double dt) {
+  if (!(p.fixed[i] & fix_translation)) p.v[i] += p.a[i] * (0.5 * dt);
+  if (!(p.fixed[i] & fix_rotation)) p.w[i] += p.alpha[i] * (0.5 * dt);
+  double step = norm(p.v[i]) * dt;
+  return !(!std::isfinite(step) || !std::isfinite(p.x[i].x + p.x[i].y + p.x[i].z) || step > p.radius[i]);
+}
+}  // namespace detail
+
+template <class Forces>
+std::ptrdiff_t verlet_second_half(Particles& p, const IntegratorParams& ip, Forces&& forces) {
+  const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(p.size());
+  const bool two = p.dim == Dim::two;
+  const double dt = ip.dt;
+  std::ptrdiff_t bad = -1;
+#pragma omp parallel for schedule(static) reduction(max : bad) if (n > kParallelMin)
+  for (std::ptrdiff_t ii = 0; ii < n; ++ii) {
+    const std::size_t i = static_cast<std::size_t>(ii);
+    forces(i);
+    detail::accelerate(p, ip, i, two);
+    if (!detail::kick_second_half(p, i, dt)) bad = std::max(bad, ii);
+  }
+  return bad;
 }
 
 }  // namespace hfdem

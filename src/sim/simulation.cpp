@@ -11,30 +11,38 @@ namespace hfdem {
 namespace {
 
 
-// Adds the interaction results to the particles' force and moment (gather:
-// each particle sums its own entries in a fixed order; no atomics).
-void add_interactions(Particles& p, const Incidence& inc, const std::vector<Vec3>& fj, const std::vector<Vec3>& mi,
-                      const std::vector<Vec3>& mj) {
-  const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(p.size());
-#pragma omp parallel for schedule(static) if (n > kParallelMin)
-  for (std::ptrdiff_t ii = 0; ii < n; ++ii) {
-    const std::size_t i = static_cast<std::size_t>(ii);
-    Vec3 F = p.f[i], M = p.m[i];
-    for (std::uint32_t s = inc.start[i]; s < inc.start[i + 1]; ++s) {
-      std::uint32_t e = inc.entry[s];
-      std::uint32_t k = e >> 1;
-      if (e & 1u) {
-        F += fj[k];
-        M += mj[k];
-      } else {
-        F -= fj[k];
-        M += mi[k];
-      }
+// Adds the interaction results of one particle to F and M (gather: each
+// particle sums its own entries in a fixed order, sorted by the partner's
+// id; no atomics).
+inline void add_interactions(std::size_t i, const Incidence& inc, const std::vector<Vec3>& fj,
+                             const std::vector<Vec3>& mi, const std::vector<Vec3>& mj, Vec3& F, Vec3& M) {
+  for (std::uint32_t s = inc.start[i]; s < inc.start[i + 1]; ++s) {
+    std::uint32_t e = inc.entry[s];
+    std::uint32_t k = e >> 1;
+    if (e & 1u) {
+      F += fj[k];
+      M += mj[k];
+    } else {
+      F -= fj[k];
+      M += mi[k];
     }
+  }
+}
+
+// The resultant force and moment of the interactions on particle i:
+// contacts, then bonds (from zero).
+struct GatherInteractions {
+  Particles& p;
+  const Contacts& c;
+  const BondForces& b;
+  void operator()(std::size_t i) const {
+    Vec3 F{}, M{};
+    add_interactions(i, c.incidence, c.force_j, c.moment_i, c.moment_j, F, M);
+    add_interactions(i, b.incidence, b.force_j, b.moment_i, b.moment_j, F, M);
     p.f[i] = F;
     p.m[i] = M;
   }
-}
+};
 }  // namespace
 
 void Simulation::initialise() {
@@ -70,11 +78,10 @@ TimeStepEstimate Simulation::critical_timestep() const {
 }
 
 void Simulation::gather() {
-  auto& p = particles;
-  std::fill(p.f.begin(), p.f.end(), Vec3{});
-  std::fill(p.m.begin(), p.m.end(), Vec3{});
-  add_interactions(p, contacts.incidence, contacts.force_j, contacts.moment_i, contacts.moment_j);
-  add_interactions(p, bond_forces.incidence, bond_forces.force_j, bond_forces.moment_i, bond_forces.moment_j);
+  const GatherInteractions g{particles, contacts, bond_forces};
+  const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(particles.size());
+#pragma omp parallel for schedule(static) if (n > kParallelMin)
+  for (std::ptrdiff_t i = 0; i < n; ++i) g(static_cast<std::size_t>(i));
 }
 
 void Simulation::step() {
@@ -91,9 +98,19 @@ void Simulation::step() {
 
   if (neighbors.needs_rebuild(particles)) contacts.rebuild(particles, neighbors, contact_params);
   clk.tick(ph_neighbors);
-  interaction_forces(dt, clk);
-
-  std::ptrdiff_t bad = verlet_second_half(particles, integrator);
+  std::ptrdiff_t bad = -1;
+  if (walls.empty() && tractions.empty()) {
+    // Nothing adds to f and m after the gather: gather and integrate in one
+    // pass over the particles (the same sums in the same order).
+    contacts.compute(particles, dt);
+    clk.tick(ph_contacts);
+    compute_bond_forces(bonds, particles, dt, time, step_count, bond_forces);
+    clk.tick(ph_bonds);
+    bad = verlet_second_half(particles, integrator, GatherInteractions{particles, contacts, bond_forces});
+  } else {
+    interaction_forces(dt, clk);
+    bad = verlet_second_half(particles, integrator);
+  }
   walls.servo(dt);
   clk.tick(ph_velocities);
   if (bad >= 0) {
