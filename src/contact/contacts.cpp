@@ -35,6 +35,7 @@ void Contacts::rebuild(const Particles& p, NeighborSearch& ns, const ContactPara
   force_j.assign(n, {});
   moment_i.assign(n, {});
   moment_j.assign(n, {});
+  touching.assign(n, 0);
   for (std::size_t k = 0; k < n; ++k) {
     law[k] = make_contact_law(p, pairs.i[k], pairs.j[k], cp);
     if (!history.empty()) {
@@ -47,17 +48,32 @@ void Contacts::rebuild(const Particles& p, NeighborSearch& ns, const ContactPara
 
 void Contacts::compute(const Particles& p, double dt) {
   const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(size());
+  if (touching.size() != size()) touching.assign(size(), 1);  // after a restore: sized once
 #pragma omp parallel for schedule(static) if (n > kParallelMin)
   for (std::ptrdiff_t kk = 0; kk < n; ++kk) {
     const std::size_t k = static_cast<std::size_t>(kk);
     const std::uint32_t i = pairs.i[k], j = pairs.j[k];
-    PairGeometry g = pair_geometry(p.x[i], p.x[j], p.radius[i], p.radius[j]);
-    if (g.overlap <= 0) {
+    // Surely apart (centre distance above R_i + R_j with a margin of 5e-13,
+    // far above the rounding of either form): no square root or division.
+    // pair_geometry would give overlap <= 0 here, so the branch below is
+    // taken either way.
+    const double rsum = p.radius[i] + p.radius[j];
+    if (norm2(p.x[j] - p.x[i]) > rsum * rsum * (1 + 1e-12)) {
+      touching[k] = 0;
       fs[k] = {};
       fn[k] = 0;
       force_j[k] = moment_i[k] = moment_j[k] = {};
       continue;
     }
+    PairGeometry g = pair_geometry(p.x[i], p.x[j], p.radius[i], p.radius[j]);
+    if (g.overlap <= 0) {
+      touching[k] = 0;
+      fs[k] = {};
+      fn[k] = 0;
+      force_j[k] = moment_i[k] = moment_j[k] = {};
+      continue;
+    }
+    touching[k] = 1;
     Vec3 vc = contact_velocity(g, p.v[i], p.w[i], p.v[j], p.w[j]);
     Vec3 dus = tangential(vc, g.n) * dt;
     ContactForce c = law[k].evaluate(g.overlap, rotate_into_plane(fs[k], g.n), dus);

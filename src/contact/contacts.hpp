@@ -20,6 +20,9 @@ struct Contacts {
   std::vector<Vec3> fs;            // shear force on j (history)
   std::vector<double> fn;          // normal force this step (0 when apart)
   std::vector<Vec3> force_j, moment_i, moment_j;  // this step
+  // 1 where the pair overlapped in the last compute (its results may be
+  // nonzero), 0 where it was apart (results zero): the gather skips those.
+  std::vector<std::uint8_t> touching;
   Incidence incidence;
 
   std::size_t size() const { return pairs.size(); }

@@ -29,6 +29,25 @@ inline void add_interactions(std::size_t i, const Incidence& inc, const std::vec
   }
 }
 
+// The same for the contacts, skipping the pairs that are apart (their
+// results are zero; F and M start at +0 and a sum of doubles from +0 is
+// never -0, so adding a zero would not change a bit).
+inline void add_contacts(std::size_t i, const Contacts& c, Vec3& F, Vec3& M) {
+  const Incidence& inc = c.incidence;
+  for (std::uint32_t s = inc.start[i]; s < inc.start[i + 1]; ++s) {
+    std::uint32_t e = inc.entry[s];
+    std::uint32_t k = e >> 1;
+    if (!c.touching[k]) continue;
+    if (e & 1u) {
+      F += c.force_j[k];
+      M += c.moment_j[k];
+    } else {
+      F -= c.force_j[k];
+      M += c.moment_i[k];
+    }
+  }
+}
+
 // The resultant force and moment of the interactions on particle i:
 // contacts, then bonds (from zero).
 struct GatherInteractions {
@@ -37,7 +56,7 @@ struct GatherInteractions {
   const BondForces& b;
   void operator()(std::size_t i) const {
     Vec3 F{}, M{};
-    add_interactions(i, c.incidence, c.force_j, c.moment_i, c.moment_j, F, M);
+    add_contacts(i, c, F, M);
     add_interactions(i, b.incidence, b.force_j, b.moment_i, b.moment_j, F, M);
     p.f[i] = F;
     p.m[i] = M;
