@@ -25,6 +25,14 @@ std::vector<Sphere> fcc_lattice(int nx, int ny, int nz, double radius, const Vec
 std::vector<Sphere> random_dense(Dim d, const Vec3& lo, const Vec3& hi, double rmin, double rmax,
                                  double target_fraction, Rng& rng);
 
+// Puts the spheres in memory order of the cells of a grid of the given
+// size (Morton / Z order of the cells, stable inside a cell), so that
+// neighbours sit close in memory: the interaction loops then read their
+// particles from nearby cache lines. random_dense returns its spheres in
+// this order (cell = 2 rmax); the lattices are generated in row order,
+// which is already local.
+void sort_by_cell(std::vector<Sphere>& s, double cell);
+
 // Keeps the spheres whose centre lies inside a disc (2-D) or cylinder along z.
 std::vector<Sphere> clip_to_disc(const std::vector<Sphere>& s, const Vec3& centre, double radius);
 

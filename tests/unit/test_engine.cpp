@@ -128,3 +128,37 @@ TEST(BondFailure, QuickTestDecidesAsTheRatios) {
   EXPECT_GT(broken, 10000u);
   EXPECT_GT(near, 10000u);
 }
+
+// random_dense returns its spheres sorted by cell (packing.hpp): the same
+// spheres as a permutation, with touching neighbours close in memory (in
+// random order the mean index distance of a pair would be ~n/3).
+TEST(Packing, RandomDenseSortedByCell) {
+  hfdem::Rng rng(11);
+  auto s = random_dense(Dim::two, {}, {40, 40, 0}, 0.4, 0.6, 0.8, rng);
+  ASSERT_GT(s.size(), 1000u);
+  auto copy = s;
+  sort_by_cell(copy, 1.2);
+  EXPECT_EQ(copy.size(), s.size());
+  for (std::size_t k = 0; k < s.size(); ++k) EXPECT_EQ(copy[k].x, s[k].x) << "already in cell order: unchanged";
+  double sum = 0;
+  std::size_t pairs = 0;
+  for (std::size_t a = 0; a < s.size(); ++a)
+    for (std::size_t b = a + 1; b < s.size(); ++b)
+      if (norm(s[a].x - s[b].x) < s[a].r + s[b].r + 0.05) {
+        sum += static_cast<double>(b - a);
+        ++pairs;
+      }
+  ASSERT_GT(pairs, s.size());
+  EXPECT_LT(sum / static_cast<double>(pairs), static_cast<double>(s.size()) / 20);
+  // A reversed copy sorts back to the same spheres, in an order of cells.
+  std::vector<hfdem::Sphere> rev(s.rbegin(), s.rend());
+  sort_by_cell(rev, 1.2);
+  std::vector<double> xa, xb;
+  for (std::size_t k = 0; k < s.size(); ++k) {
+    xa.push_back(s[k].x.x * 1e3 + s[k].x.y);
+    xb.push_back(rev[k].x.x * 1e3 + rev[k].x.y);
+  }
+  std::sort(xa.begin(), xa.end());
+  std::sort(xb.begin(), xb.end());
+  EXPECT_EQ(xa, xb);
+}
