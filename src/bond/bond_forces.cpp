@@ -13,38 +13,69 @@ void BondForces::resize(const Bonds& b, const Particles& p) {
   incidence.build(p.size(), b.i, b.j, p.id);
 }
 
-std::size_t compute_bond_forces(Bonds& b, const Particles& p, double dt, double time, std::int64_t step,
-                                BondForces& out) {
-  const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(b.size());
+namespace {
+// The bond loop over [begin, end): array pointers held in locals.
+std::size_t bond_kernel(Bonds& b, const Particles& p, double dt, BondForces& out, std::ptrdiff_t begin,
+                        std::ptrdiff_t end) {
+  const std::uint32_t* __restrict bi = b.i.data();
+  const std::uint32_t* __restrict bj = b.j.data();
+  const double* __restrict kn = b.kn.data();
+  const double* __restrict ks = b.ks.data();
+  const double* __restrict L0 = b.L0.data();
+  const BondSection* __restrict sec = b.section.data();
+  const BondLimits* __restrict lim = b.limits.data();
+  BondState* __restrict state = b.state.data();
+  BondStatus* __restrict status = b.status.data();
+  const Vec3* __restrict x = p.x.data();
+  const Vec3* __restrict v = p.v.data();
+  const Vec3* __restrict w = p.w.data();
+  const double* __restrict rad = p.radius.data();
+  Vec3* __restrict fj = out.force_j.data();
+  Vec3* __restrict mi = out.moment_i.data();
+  Vec3* __restrict mj = out.moment_j.data();
+  std::uint8_t* __restrict breaking = out.breaking.data();
   std::size_t nbreak = 0;
-#pragma omp parallel for schedule(static) reduction(+ : nbreak) if (n > kParallelMin)
-  for (std::ptrdiff_t kk = 0; kk < n; ++kk) {
+  for (std::ptrdiff_t kk = begin; kk < end; ++kk) {
     const std::size_t k = static_cast<std::size_t>(kk);
-    if (b.status[k] != BondStatus::intact) continue;
-    const std::uint32_t i = b.i[k], j = b.j[k];
-    PairGeometry g = pair_geometry(p.x[i], p.x[j], p.radius[i], p.radius[j]);
-    Vec3 vc = contact_velocity(g, p.v[i], p.w[i], p.v[j], p.w[j]);
+    if (status[k] != BondStatus::intact) continue;
+    const std::uint32_t i = bi[k], j = bj[k];
+    PairGeometry g = pair_geometry(x[i], x[j], rad[i], rad[j]);
+    Vec3 vc = contact_velocity(g, v[i], w[i], v[j], w[j]);
     Vec3 dus = tangential(vc, g.n) * dt;
-    Vec3 dtheta = (p.w[j] - p.w[i]) * dt;
-    ParallelBondLaw law{b.kn[k], b.ks[k]};
-    const bool strain = b.limits[k].criterion == BreakCriterion::strain;
-    BondState s = law.evaluate(b.state[k], b.section[k], g.n, g.dist, b.L0[k], dus, dtheta, strain);
-    BondStatus st = check_failure(s, b.section[k], b.limits[k], g.dist, b.L0[k]);
-    b.state[k] = s;
+    Vec3 dtheta = (w[j] - w[i]) * dt;
+    ParallelBondLaw law{kn[k], ks[k]};
+    const bool strain = lim[k].criterion == BreakCriterion::strain;
+    BondState s = law.evaluate(state[k], sec[k], g.n, g.dist, L0[k], dus, dtheta, strain);
+    BondStatus st = check_failure(s, sec[k], lim[k], g.dist, L0[k]);
+    state[k] = s;
     if (st != BondStatus::intact) {
-      b.status[k] = st;
-      out.breaking[k] = 1;
-      out.force_j[k] = out.moment_i[k] = out.moment_j[k] = {};
+      status[k] = st;
+      breaking[k] = 1;
+      fj[k] = mi[k] = mj[k] = {};
       ++nbreak;
       continue;
     }
     // Bond forces act at the bond centre (the contact point of the pair).
     Vec3 F = g.n * s.fn + s.fs;
     Vec3 M = g.n * s.mn + s.ms;
-    out.force_j[k] = F;
-    out.moment_j[k] = cross(g.cj, F) + M;
-    out.moment_i[k] = cross(g.ci, -F) - M;
+    fj[k] = F;
+    mj[k] = cross(g.cj, F) + M;
+    mi[k] = cross(g.ci, -F) - M;
   }
+  return nbreak;
+}
+}  // namespace
+
+std::size_t compute_bond_forces(Bonds& b, const Particles& p, double dt, double time, std::int64_t step,
+                                BondForces& out) {
+  std::size_t nbreak = 0;
+  for_each_range(static_cast<std::ptrdiff_t>(b.size()), [&](std::ptrdiff_t begin, std::ptrdiff_t end) {
+    const std::size_t nb = bond_kernel(b, p, dt, out, begin, end);
+    if (nb > 0) {
+#pragma omp atomic
+      nbreak += nb;
+    }
+  });
   if (nbreak > 0) {
     for (std::size_t k = 0; k < b.size(); ++k) {
       if (!out.breaking[k]) continue;
