@@ -47,43 +47,56 @@ void Contacts::rebuild(const Particles& p, NeighborSearch& ns, const ContactPara
 }
 
 void Contacts::compute(const Particles& p, double dt) {
-  const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(size());
   if (touching.size() != size()) touching.assign(size(), 1);  // after a restore: sized once
-#pragma omp parallel for schedule(static) if (n > kParallelMin)
-  for (std::ptrdiff_t kk = 0; kk < n; ++kk) {
-    const std::size_t k = static_cast<std::size_t>(kk);
-    const std::uint32_t i = pairs.i[k], j = pairs.j[k];
-    // Surely apart (centre distance above R_i + R_j with a margin of 5e-13,
-    // far above the rounding of either form): no square root or division.
-    // pair_geometry would give overlap <= 0 here, so the branch below is
-    // taken either way.
-    const double rsum = p.radius[i] + p.radius[j];
-    if (norm2(p.x[j] - p.x[i]) > rsum * rsum * (1 + 1e-12)) {
-      touching[k] = 0;
-      fs[k] = {};
-      fn[k] = 0;
-      force_j[k] = moment_i[k] = moment_j[k] = {};
-      continue;
+  for_each_range(static_cast<std::ptrdiff_t>(size()), [&](std::ptrdiff_t begin, std::ptrdiff_t end) {
+    const std::uint32_t* __restrict pi = pairs.i.data();
+    const std::uint32_t* __restrict pj = pairs.j.data();
+    const LinearContact* __restrict lw = law.data();
+    Vec3* __restrict fs_ = fs.data();
+    double* __restrict fn_ = fn.data();
+    Vec3* __restrict fj = force_j.data();
+    Vec3* __restrict mi = moment_i.data();
+    Vec3* __restrict mj = moment_j.data();
+    std::uint8_t* __restrict touch = touching.data();
+    const Vec3* __restrict x = p.x.data();
+    const Vec3* __restrict v = p.v.data();
+    const Vec3* __restrict w = p.w.data();
+    const double* __restrict rad = p.radius.data();
+    for (std::ptrdiff_t kk = begin; kk < end; ++kk) {
+      const std::size_t k = static_cast<std::size_t>(kk);
+      const std::uint32_t i = pi[k], j = pj[k];
+      // Surely apart (centre distance above R_i + R_j with a margin of
+      // 5e-13, far above the rounding of either form): no square root or
+      // division. pair_geometry would give overlap <= 0 here, so the branch
+      // below is taken either way.
+      const double rsum = rad[i] + rad[j];
+      if (norm2(x[j] - x[i]) > rsum * rsum * (1 + 1e-12)) {
+        touch[k] = 0;
+        fs_[k] = {};
+        fn_[k] = 0;
+        fj[k] = mi[k] = mj[k] = {};
+        continue;
+      }
+      PairGeometry g = pair_geometry(x[i], x[j], rad[i], rad[j]);
+      if (g.overlap <= 0) {
+        touch[k] = 0;
+        fs_[k] = {};
+        fn_[k] = 0;
+        fj[k] = mi[k] = mj[k] = {};
+        continue;
+      }
+      touch[k] = 1;
+      Vec3 vc = contact_velocity(g, v[i], w[i], v[j], w[j]);
+      Vec3 dus = tangential(vc, g.n) * dt;
+      ContactForce c = lw[k].evaluate(g.overlap, rotate_into_plane(fs_[k], g.n), dus);
+      fs_[k] = c.fs;
+      fn_[k] = c.fn;
+      Vec3 F = g.n * c.fn + c.fs;  // on j
+      fj[k] = F;
+      mj[k] = cross(g.cj, F);
+      mi[k] = cross(g.ci, -F);
     }
-    PairGeometry g = pair_geometry(p.x[i], p.x[j], p.radius[i], p.radius[j]);
-    if (g.overlap <= 0) {
-      touching[k] = 0;
-      fs[k] = {};
-      fn[k] = 0;
-      force_j[k] = moment_i[k] = moment_j[k] = {};
-      continue;
-    }
-    touching[k] = 1;
-    Vec3 vc = contact_velocity(g, p.v[i], p.w[i], p.v[j], p.w[j]);
-    Vec3 dus = tangential(vc, g.n) * dt;
-    ContactForce c = law[k].evaluate(g.overlap, rotate_into_plane(fs[k], g.n), dus);
-    fs[k] = c.fs;
-    fn[k] = c.fn;
-    Vec3 F = g.n * c.fn + c.fs;  // on j
-    force_j[k] = F;
-    moment_j[k] = cross(g.cj, F);
-    moment_i[k] = cross(g.ci, -F);
-  }
+  });
 }
 
 std::size_t Contacts::active() const {

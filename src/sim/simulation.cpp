@@ -11,55 +11,47 @@ namespace hfdem {
 namespace {
 
 
-// Adds the interaction results of one particle to F and M (gather: each
-// particle sums its own entries in a fixed order, sorted by the partner's
-// id; no atomics).
-inline void add_interactions(std::size_t i, const Incidence& inc, const std::vector<Vec3>& fj,
-                             const std::vector<Vec3>& mi, const std::vector<Vec3>& mj, Vec3& F, Vec3& M) {
-  for (std::uint32_t s = inc.start[i]; s < inc.start[i + 1]; ++s) {
-    std::uint32_t e = inc.entry[s];
-    std::uint32_t k = e >> 1;
-    if (e & 1u) {
-      F += fj[k];
-      M += mj[k];
-    } else {
-      F -= fj[k];
-      M += mi[k];
-    }
-  }
-}
-
-// The same for the contacts, skipping the pairs that are apart (their
-// results are zero; F and M start at +0 and a sum of doubles from +0 is
-// never -0, so adding a zero would not change a bit).
-inline void add_contacts(std::size_t i, const Contacts& c, Vec3& F, Vec3& M) {
-  const Incidence& inc = c.incidence;
-  for (std::uint32_t s = inc.start[i]; s < inc.start[i + 1]; ++s) {
-    std::uint32_t e = inc.entry[s];
-    std::uint32_t k = e >> 1;
-    if (!c.touching[k]) continue;
-    if (e & 1u) {
-      F += c.force_j[k];
-      M += c.moment_j[k];
-    } else {
-      F -= c.force_j[k];
-      M += c.moment_i[k];
-    }
-  }
-}
-
 // The resultant force and moment of the interactions on particle i:
-// contacts, then bonds (from zero).
+// contacts, then bonds, from zero; each particle sums its own entries in a
+// fixed order, sorted by the partner's id (no atomics). Contacts that are
+// apart are skipped: their results are zero, and F and M start at +0 and a
+// sum of doubles from +0 is never -0, so adding a zero would not change a
+// bit. Raw pointers, so that a copy of this in a loop keeps them in registers.
 struct GatherInteractions {
-  Particles& p;
-  const Contacts& c;
-  const BondForces& b;
+  const std::uint32_t *c_start, *c_entry, *b_start, *b_entry;
+  const std::uint8_t* c_touching;
+  const Vec3 *c_fj, *c_mi, *c_mj, *b_fj, *b_mi, *b_mj;
+  Vec3 *f, *m;
+  GatherInteractions(Particles& p, const Contacts& c, const BondForces& b)
+      : c_start(c.incidence.start.data()), c_entry(c.incidence.entry.data()), b_start(b.incidence.start.data()),
+        b_entry(b.incidence.entry.data()), c_touching(c.touching.data()), c_fj(c.force_j.data()),
+        c_mi(c.moment_i.data()), c_mj(c.moment_j.data()), b_fj(b.force_j.data()), b_mi(b.moment_i.data()),
+        b_mj(b.moment_j.data()), f(p.f.data()), m(p.m.data()) {}
   void operator()(std::size_t i) const {
     Vec3 F{}, M{};
-    add_contacts(i, c, F, M);
-    add_interactions(i, b.incidence, b.force_j, b.moment_i, b.moment_j, F, M);
-    p.f[i] = F;
-    p.m[i] = M;
+    for (std::uint32_t s = c_start[i]; s < c_start[i + 1]; ++s) {
+      const std::uint32_t e = c_entry[s], k = e >> 1;
+      if (!c_touching[k]) continue;
+      if (e & 1u) {
+        F += c_fj[k];
+        M += c_mj[k];
+      } else {
+        F -= c_fj[k];
+        M += c_mi[k];
+      }
+    }
+    for (std::uint32_t s = b_start[i]; s < b_start[i + 1]; ++s) {
+      const std::uint32_t e = b_entry[s], k = e >> 1;
+      if (e & 1u) {
+        F += b_fj[k];
+        M += b_mj[k];
+      } else {
+        F -= b_fj[k];
+        M += b_mi[k];
+      }
+    }
+    f[i] = F;
+    m[i] = M;
   }
 };
 }  // namespace
@@ -97,10 +89,11 @@ TimeStepEstimate Simulation::critical_timestep() const {
 }
 
 void Simulation::gather() {
-  const GatherInteractions g{particles, contacts, bond_forces};
-  const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(particles.size());
-#pragma omp parallel for schedule(static) if (n > kParallelMin)
-  for (std::ptrdiff_t i = 0; i < n; ++i) g(static_cast<std::size_t>(i));
+  const GatherInteractions gi{particles, contacts, bond_forces};
+  for_each_range(static_cast<std::ptrdiff_t>(particles.size()), [&](std::ptrdiff_t begin, std::ptrdiff_t end) {
+    const GatherInteractions g = gi;
+    for (std::ptrdiff_t i = begin; i < end; ++i) g(static_cast<std::size_t>(i));
+  });
 }
 
 void Simulation::step() {
