@@ -108,6 +108,7 @@ inline bool usable_scale(double v) { return v > 1e-250 && v <= 1.797693134862315
 // properties, with a relative margin of 1e-12,
 //   strength:  -Fn I + |Ms| R A + e < (1 - 1e-12) sigma_c A I,  e = 1e-13 (|Fn I| + |Ms| R A)
 //              |Fs| J + |Mn| R A     < (1 - 1e-12) tau_c A J    (3-D; 2-D: |Fs| < (1 - 1e-12) tau_c A)
+//              (both compared in squares, which saves two square roots)
 //   strain:    d - L0 < (1 - 1e-12) eps_t L0,  |Us| < (1 - 1e-12) eps_s L0.
 // The margin exceeds the rounding errors of both forms by orders of
 // magnitude (e covers the cancellation of the two terms of sigma), so when
@@ -124,16 +125,24 @@ inline BondStatus check_failure(const BondState& b, const BondSection& s, const 
     const double sA = lim.shear * s.A;
     if (s.A > 0 && s.I > 0 && lim.tension > 1e-250 && lim.shear > 1e-250 && detail::usable_scale(tAI) &&
         detail::usable_scale(sA)) {
+      // In squares, without the two square roots of |Ms| and |Fs|:
+      // x (1 + 1e-13) < Q with x >= 0 holds when Q > 0 and
+      // x^2 (1 + 3e-13) < Q^2, or (Q^2 could overflow) Q > 1e150 and x^2 < 1e290.
       const double a = b.fn * s.I;
-      const double bm = norm(b.ms) * s.R * s.A;
-      const double e = 1e-13 * (std::abs(a) + bm);
-      const bool tension_ok = bm - a + e < keep * tAI;
+      const double RA = s.R * s.A;
+      const double bm2 = norm2(b.ms) * RA * RA;  // (|Ms| R A)^2
+      const double Qt = keep * tAI + a - 1e-13 * std::abs(a);
+      const bool tension_ok = Qt > 0 && (Qt > 1e150 ? bm2 < 1e290 : bm2 * (1 + 3e-13) < Qt * Qt);
       bool shear_ok;
       if (s.J > 0) {
         const double sAJ = sA * s.J;
-        shear_ok = detail::usable_scale(sAJ) && norm(b.fs) * s.J + std::abs(b.mn) * s.R * s.A < keep * sAJ;
+        const double Qs = keep * sAJ - std::abs(b.mn) * RA;
+        const double fs2 = norm2(b.fs) * s.J * s.J;  // (|Fs| J)^2
+        shear_ok = detail::usable_scale(sAJ) && Qs > 0 && (Qs > 1e150 ? fs2 < 1e290 : fs2 * (1 + 3e-13) < Qs * Qs);
       } else {
-        shear_ok = norm(b.fs) < keep * sA;
+        const double Qs = keep * sA;
+        const double fs2 = norm2(b.fs);
+        shear_ok = Qs > 1e150 ? fs2 < 1e290 : fs2 * (1 + 3e-13) < Qs * Qs;
       }
       if (tension_ok && shear_ok) return BondStatus::intact;
     }
