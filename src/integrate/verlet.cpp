@@ -6,21 +6,8 @@
 namespace hfdem {
 
 void verlet_first_half(Particles& p, double dt) {
-  const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(p.size());
-  const bool two = p.dim == Dim::two;
-#pragma omp parallel for schedule(static) if (n > kParallelMin)
-  for (std::ptrdiff_t ii = 0; ii < n; ++ii) {
-    const std::size_t i = static_cast<std::size_t>(ii);
-    if (!(p.fixed[i] & fix_translation)) p.v[i] += p.a[i] * (0.5 * dt);
-    if (!(p.fixed[i] & fix_rotation)) p.w[i] += p.alpha[i] * (0.5 * dt);
-    p.x[i] += p.v[i] * dt;
-    if (two) {
-      p.x[i].z = p.x0[i].z;
-      p.w[i].x = p.w[i].y = 0;
-    }
-  }
+  verlet_first_half(p, dt, [](std::size_t, const Vec3&) { return false; });
 }
-
 
 void update_accelerations(Particles& p, const IntegratorParams& ip) {
   const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(p.size());

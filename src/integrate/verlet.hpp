@@ -23,6 +23,11 @@ struct IntegratorParams {
 };
 
 void verlet_first_half(Particles& p, double dt);
+// The same, calling moved(i, x_new) for each particle in the same pass;
+// returns whether it was true for any (e.g. the neighbour list's skin
+// check, fused into the drift).
+template <class Moved>
+bool verlet_first_half(Particles& p, double dt, Moved&& moved);
 // Adds gravity and damping to p.f / p.m, then finishes the step.
 // Returns the index of the first particle that moved more than its radius
 // in this step or holds a non-finite value, or -1.
@@ -70,6 +75,26 @@ inline bool kick_second_half(Particles& p, std::size_t i, double dt) {
   return !(!std::isfinite(step) || !std::isfinite(p.x[i].x + p.x[i].y + p.x[i].z) || step > p.radius[i]);
 }
 }  // namespace detail
+
+template <class Moved>
+bool verlet_first_half(Particles& p, double dt, Moved&& moved) {
+  const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(p.size());
+  const bool two = p.dim == Dim::two;
+  bool any = false;
+#pragma omp parallel for schedule(static) reduction(|| : any) if (n > kParallelMin)
+  for (std::ptrdiff_t ii = 0; ii < n; ++ii) {
+    const std::size_t i = static_cast<std::size_t>(ii);
+    if (!(p.fixed[i] & fix_translation)) p.v[i] += p.a[i] * (0.5 * dt);
+    if (!(p.fixed[i] & fix_rotation)) p.w[i] += p.alpha[i] * (0.5 * dt);
+    p.x[i] += p.v[i] * dt;
+    if (two) {
+      p.x[i].z = p.x0[i].z;
+      p.w[i].x = p.w[i].y = 0;
+    }
+    if (moved(i, p.x[i])) any = true;
+  }
+  return any;
+}
 
 template <class Forces>
 std::ptrdiff_t verlet_second_half(Particles& p, const IntegratorParams& ip, Forces&& forces) {

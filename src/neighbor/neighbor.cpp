@@ -7,10 +7,9 @@
 namespace hfdem {
 
 bool NeighborSearch::needs_rebuild(const Particles& p) const {
-  if (x_at_build_.size() != p.size()) return true;
-  const double lim2 = 0.25 * skin_ * skin_;
+  if (stale(p)) return true;
   for (std::size_t k = 0; k < p.size(); ++k)
-    if (norm2(p.x[k] - x_at_build_[k]) > lim2) return true;
+    if (moved_far(k, p.x[k])) return true;
   return false;
 }
 

@@ -23,6 +23,10 @@ class NeighborSearch {
   explicit NeighborSearch(double skin) : skin_(skin) {}
   double skin() const { return skin_; }
   bool needs_rebuild(const Particles& p) const;
+  // The same test split for a fused loop: needs_rebuild(p) is
+  // stale(p) || any k with moved_far(k, p.x[k]).
+  bool stale(const Particles& p) const { return x_at_build_.size() != p.size(); }
+  bool moved_far(std::size_t k, const Vec3& x) const { return norm2(x - x_at_build_[k]) > 0.25 * skin_ * skin_; }
   void build(const Particles& p, PairIndex& out);
   std::int64_t builds() const { return builds_; }
   // The state that decides when the next rebuild happens (for checkpoints):

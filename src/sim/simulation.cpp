@@ -99,7 +99,16 @@ void Simulation::gather() {
 void Simulation::step() {
   PhaseClock clk{timers, time_phases};
   const double dt = integrator.dt;
-  verlet_first_half(particles, dt);
+  // The neighbour list's skin check in the same pass as the drift, unless a
+  // hook may still move particles before the check.
+  const bool fused_check = hook == nullptr && !neighbors.stale(particles);
+  bool rebuild = false;
+  if (fused_check) {
+    const NeighborSearch& ns = neighbors;
+    rebuild = verlet_first_half(particles, dt, [&ns](std::size_t i, const Vec3& x) { return ns.moved_far(i, x); });
+  } else {
+    verlet_first_half(particles, dt);
+  }
   walls.move(dt);
   time += dt;
   ++step_count;
@@ -108,7 +117,7 @@ void Simulation::step() {
   if (hook) hook->before_forces(*this);
   clk.tick(ph_coupling);
 
-  if (neighbors.needs_rebuild(particles)) contacts.rebuild(particles, neighbors, contact_params);
+  if (fused_check ? rebuild : neighbors.needs_rebuild(particles)) contacts.rebuild(particles, neighbors, contact_params);
   clk.tick(ph_neighbors);
   std::ptrdiff_t bad = -1;
   if (walls.empty() && tractions.empty()) {
