@@ -11,30 +11,49 @@ namespace hfdem {
 namespace {
 
 
-// Adds the interaction results to the particles' force and moment (gather:
-// each particle sums its own entries in a fixed order; no atomics).
-void add_interactions(Particles& p, const Incidence& inc, const std::vector<Vec3>& fj, const std::vector<Vec3>& mi,
-                      const std::vector<Vec3>& mj) {
-  const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(p.size());
-#pragma omp parallel for schedule(static) if (n > kParallelMin)
-  for (std::ptrdiff_t ii = 0; ii < n; ++ii) {
-    const std::size_t i = static_cast<std::size_t>(ii);
-    Vec3 F = p.f[i], M = p.m[i];
-    for (std::uint32_t s = inc.start[i]; s < inc.start[i + 1]; ++s) {
-      std::uint32_t e = inc.entry[s];
-      std::uint32_t k = e >> 1;
+// The resultant force and moment of the interactions on particle i:
+// contacts, then bonds, from zero; each particle sums its own entries in a
+// fixed order, sorted by the partner's id (no atomics). Contacts that are
+// apart are skipped: their results are zero, and F and M start at +0 and a
+// sum of doubles from +0 is never -0, so adding a zero would not change a
+// bit. Raw pointers, so that a copy of this in a loop keeps them in registers.
+struct GatherInteractions {
+  const std::uint32_t *c_start, *c_entry, *b_start, *b_entry;
+  const std::uint8_t* c_touching;
+  const Vec3 *c_fj, *c_mi, *c_mj, *b_fj, *b_mi, *b_mj;
+  Vec3 *f, *m;
+  GatherInteractions(Particles& p, const Contacts& c, const BondForces& b)
+      : c_start(c.incidence.start.data()), c_entry(c.incidence.entry.data()), b_start(b.incidence.start.data()),
+        b_entry(b.incidence.entry.data()), c_touching(c.touching.data()), c_fj(c.force_j.data()),
+        c_mi(c.moment_i.data()), c_mj(c.moment_j.data()), b_fj(b.force_j.data()), b_mi(b.moment_i.data()),
+        b_mj(b.moment_j.data()), f(p.f.data()), m(p.m.data()) {}
+  void operator()(std::size_t i) const {
+    Vec3 F{}, M{};
+    for (std::uint32_t s = c_start[i]; s < c_start[i + 1]; ++s) {
+      const std::uint32_t e = c_entry[s], k = e >> 1;
+      if (!c_touching[k]) continue;
       if (e & 1u) {
-        F += fj[k];
-        M += mj[k];
+        F += c_fj[k];
+        M += c_mj[k];
       } else {
-        F -= fj[k];
-        M += mi[k];
+        F -= c_fj[k];
+        M += c_mi[k];
       }
     }
-    p.f[i] = F;
-    p.m[i] = M;
+    for (std::uint32_t s = b_start[i]; s < b_start[i + 1]; ++s) {
+      const std::uint32_t e = b_entry[s], k = e >> 1;
+      if (e & 1u) {
+        F += b_fj[k];
+        M += b_mj[k];
+      } else {
+        F -= b_fj[k];
+        M += b_mi[k];
+      }
+    }
+    f[i] = F;
+    m[i] = M;
   }
-}
+};
 }  // namespace
 
 void Simulation::initialise() {
@@ -70,17 +89,26 @@ TimeStepEstimate Simulation::critical_timestep() const {
 }
 
 void Simulation::gather() {
-  auto& p = particles;
-  std::fill(p.f.begin(), p.f.end(), Vec3{});
-  std::fill(p.m.begin(), p.m.end(), Vec3{});
-  add_interactions(p, contacts.incidence, contacts.force_j, contacts.moment_i, contacts.moment_j);
-  add_interactions(p, bond_forces.incidence, bond_forces.force_j, bond_forces.moment_i, bond_forces.moment_j);
+  const GatherInteractions gi{particles, contacts, bond_forces};
+  for_each_range(static_cast<std::ptrdiff_t>(particles.size()), [&](std::ptrdiff_t begin, std::ptrdiff_t end) {
+    const GatherInteractions g = gi;
+    for (std::ptrdiff_t i = begin; i < end; ++i) g(static_cast<std::size_t>(i));
+  });
 }
 
 void Simulation::step() {
   PhaseClock clk{timers, time_phases};
   const double dt = integrator.dt;
-  verlet_first_half(particles, dt);
+  // The neighbour list's skin check in the same pass as the drift, unless a
+  // hook may still move particles before the check.
+  const bool fused_check = hook == nullptr && !neighbors.stale(particles);
+  bool rebuild = false;
+  if (fused_check) {
+    const NeighborSearch& ns = neighbors;
+    rebuild = verlet_first_half(particles, dt, [&ns](std::size_t i, const Vec3& x) { return ns.moved_far(i, x); });
+  } else {
+    verlet_first_half(particles, dt);
+  }
   walls.move(dt);
   time += dt;
   ++step_count;
@@ -89,11 +117,21 @@ void Simulation::step() {
   if (hook) hook->before_forces(*this);
   clk.tick(ph_coupling);
 
-  if (neighbors.needs_rebuild(particles)) contacts.rebuild(particles, neighbors, contact_params);
+  if (fused_check ? rebuild : neighbors.needs_rebuild(particles)) contacts.rebuild(particles, neighbors, contact_params);
   clk.tick(ph_neighbors);
-  interaction_forces(dt, clk);
-
-  std::ptrdiff_t bad = verlet_second_half(particles, integrator);
+  std::ptrdiff_t bad = -1;
+  if (walls.empty() && tractions.empty()) {
+    // Nothing adds to f and m after the gather: gather and integrate in one
+    // pass over the particles (the same sums in the same order).
+    contacts.compute(particles, dt);
+    clk.tick(ph_contacts);
+    compute_bond_forces(bonds, particles, dt, time, step_count, bond_forces);
+    clk.tick(ph_bonds);
+    bad = verlet_second_half(particles, integrator, GatherInteractions{particles, contacts, bond_forces});
+  } else {
+    interaction_forces(dt, clk);
+    bad = verlet_second_half(particles, integrator);
+  }
   walls.servo(dt);
   clk.tick(ph_velocities);
   if (bad >= 0) {
