@@ -13,6 +13,7 @@
 
 #include "io/flow_case.hpp"
 #include "io/flow_output.hpp"
+#include "flow_case_test_util.hpp"
 
 using namespace hfdem;
 namespace fs = std::filesystem;
@@ -23,18 +24,8 @@ fs::path scratch(const std::string& name) { return flow_case_files::scratch("flo
 using flow_case_files::read_text;
 using flow_case_files::write_case;
 
-// The InputError of loading and setting up a case, or "" if none.
 InputError expect_input_error(const std::string& text, const std::string& name) {
-  const fs::path dir = scratch(name);
-  const std::string path = write_case(dir, text);
-  try {
-    const FlowCaseConfig c = load_flow_case(path);
-    setup_flow_problem(c);
-  } catch (const InputError& e) {
-    return e;
-  }
-  ADD_FAILURE() << "expected an InputError for case " << name;
-  return InputError("", {}, "none");
+  return flow_case_files::expect_input_error("flow_test_scratch", text, name);
 }
 
 const char* kHeader =

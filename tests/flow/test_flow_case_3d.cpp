@@ -18,6 +18,7 @@
 
 #include "io/flow_case.hpp"
 #include "io/flow_output.hpp"
+#include "flow_case_test_util.hpp"
 
 using namespace hfdem;
 namespace fs = std::filesystem;
@@ -29,16 +30,7 @@ using flow_case_files::read_text;
 using flow_case_files::write_case;
 
 InputError expect_input_error(const std::string& text, const std::string& name) {
-  const fs::path dir = scratch(name);
-  const std::string path = write_case(dir, text);
-  try {
-    const FlowCaseConfig c = load_flow_case(path);
-    setup_flow_problem(c);
-  } catch (const InputError& e) {
-    return e;
-  }
-  ADD_FAILURE() << "expected an InputError for case " << name;
-  return InputError("", {}, "none");
+  return flow_case_files::expect_input_error("flow3d_test_scratch", text, name);
 }
 
 nlohmann::json run_case(const std::string& name, const std::string& text) {
