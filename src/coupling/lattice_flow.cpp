@@ -15,11 +15,6 @@ namespace {
 
 enum EdgeKind : std::uint8_t { never_bonded = 0, intact_bond = 1, broken_bond = 2, natural_fracture = 3 };
 
-std::uint64_t pair_key(std::int64_t a, std::int64_t b) {
-  if (a > b) std::swap(a, b);
-  return (static_cast<std::uint64_t>(a) << 32) | static_cast<std::uint64_t>(b);
-}
-
 bool inside_triangle(const Vec3& q, const Vec3& a, const Vec3& b, const Vec3& c) {
   auto side = [&](const Vec3& u, const Vec3& v) { return (v.x - u.x) * (q.y - u.y) - (v.y - u.y) * (q.x - u.x); };
   const double s1 = side(a, b), s2 = side(b, c), s3 = side(c, a);
@@ -178,7 +173,16 @@ void LatticeFlow::start(Simulation& sim) {
       if (a == b) continue;  // inside one well
       s.a = a;
       s.b = b;
-      s.length = norm(centroid[static_cast<std::size_t>(th.left)] - centroid[static_cast<std::size_t>(th.right)]);
+      const auto cl = centroid[static_cast<std::size_t>(th.left)], cr = centroid[static_cast<std::size_t>(th.right)];
+      // A borehole (a well with a radius) is one node at one pressure: its
+      // pipes run from the throat on its wall, not from the centroid of a
+      // pore inside it, to the pore outside (as a drained side's do).
+      auto borehole = [&](int node) {
+        return node < static_cast<int>(nw) && cfg_.wells[static_cast<std::size_t>(node)].radius > 0;
+      };
+      if (borehole(a) && !borehole(b)) s.length = norm(cr - mid);
+      else if (borehole(b) && !borehole(a)) s.length = norm(cl - mid);
+      else s.length = norm(cl - cr);
     } else {
       if (!cfg_.drained) continue;
       FlowNode side;
@@ -313,7 +317,11 @@ void LatticeFlow::mark_wet(const Simulation& sim) {
   was_wet_ = wet_;
   std::fill(wet_.begin(), wet_.end(), 0);
   // Adjacency of the open pipes.
-  std::vector<int> start(nn + 1, 0), adj;
+  std::vector<int>& start = adj_start_;
+  std::vector<int>& adj = adj_;
+  std::vector<int>& fill = adj_fill_;
+  std::vector<int>& stack = stack_;
+  start.assign(nn + 1, 0);
   for (const auto& s : net_.segments)
     if (s.aperture > 0) {
       ++start[static_cast<std::size_t>(s.a) + 1];
@@ -321,13 +329,13 @@ void LatticeFlow::mark_wet(const Simulation& sim) {
     }
   for (std::size_t k = 0; k < nn; ++k) start[k + 1] += start[k];
   adj.resize(static_cast<std::size_t>(start[nn]));
-  std::vector<int> fill(start.begin(), start.end() - 1);
+  fill.assign(start.begin(), start.end() - 1);
   for (const auto& s : net_.segments)
     if (s.aperture > 0) {
       adj[static_cast<std::size_t>(fill[static_cast<std::size_t>(s.a)]++)] = s.b;
       adj[static_cast<std::size_t>(fill[static_cast<std::size_t>(s.b)]++)] = s.a;
     }
-  std::vector<int> stack;
+  stack.clear();
   for (std::size_t k = 0; k < nn; ++k)
     if (k < cfg_.wells.size() || bc_.is_fixed(k)) {
       wet_[k] = 1;
@@ -367,7 +375,8 @@ void LatticeFlow::solve(double dt) {
   const std::size_t nw = cfg_.wells.size();
   const double t = last_time_ + dt - t0_;  // since the start of the flow
   if (transient_) {
-    std::vector<double> rate(nn, 0.0);
+    std::vector<double>& rate = pore_rate_;
+    rate.assign(nn, 0.0);
     for (std::size_t k = 0; k < nn; ++k)
       if (wet_[k]) rate[k] = (node_volume_[k] - node_volume_prev_[k]) / dt;
     transient_->set_pore_volume_rate(rate);
@@ -400,20 +409,20 @@ void LatticeFlow::solve(double dt) {
       }
     }
     segment_conductances(net_, law_, conductance_);
-    std::vector<double> p = pressure_;
+    std::vector<double>& p = solve_pressure_;
+    p = pressure_;  // the warm start
     const SolveReport rep = solver_->solve(net_, bc_, conductance_, p);
     if (!rep.converged) throw PhysicsError(-1, -1, "the lattice flow solve did not converge");
     for (std::size_t k = 0; k < nn; ++k) pressure_[k] = wet_[k] && std::isfinite(p[k]) ? p[k] : cfg_.initial_pressure;
-    for (std::size_t w = 0; w < nw; ++w) {
-      double q = 0;
-      for (std::size_t s = 0; s < net_.segments.size(); ++s) {
-        const auto& g = net_.segments[s];
-        if (g.a == static_cast<int>(w)) q += conductance_[s] * (pressure_[w] - pressure_[static_cast<std::size_t>(g.b)]);
-        else if (g.b == static_cast<int>(w)) q += conductance_[s] * (pressure_[w] - pressure_[static_cast<std::size_t>(g.a)]);
-      }
-      well_rate_[w] = q;
-      well_volume_[w] += q * dt;
+    // Rate out of each well node (wells are nodes 0 .. nw-1), in one pass.
+    std::fill(well_rate_.begin(), well_rate_.end(), 0.0);
+    for (std::size_t s = 0; s < net_.segments.size(); ++s) {
+      const auto a = static_cast<std::size_t>(net_.segments[s].a), b = static_cast<std::size_t>(net_.segments[s].b);
+      const double q = conductance_[s] * (pressure_[a] - pressure_[b]);
+      if (a < nw) well_rate_[a] += q;
+      if (b < nw) well_rate_[b] -= q;
     }
+    for (std::size_t w = 0; w < nw; ++w) well_volume_[w] += well_rate_[w] * dt;
   }
   for (std::size_t w = 0; w < nw; ++w)
     if (pressure_[w] > well_peak_[w]) {

@@ -22,7 +22,8 @@
 //            the face's mean edge length, C = e^3 w / (12 mu L).
 //   wells    the pores whose centroid lies within the well's radius of its
 //            position (radius 0: the pore that contains it) form one node
-//            (a borehole): rate control (with a pressure limit and shut-in),
+//            (a borehole; its pipes run from the throat on its wall to the
+//            pore outside): rate control (with a pressure limit and shut-in),
 //            or pressure control p(t) = p + rate_p max(0, t - t_ramp)
 //   sides    sealed, or drained: each convex-hull edge joins its pore to a
 //            fixed-pressure node at the edge's midpoint
@@ -148,6 +149,9 @@ class LatticeFlow : public StepHook {
   std::vector<double> gap0_, gap_, aperture_;
   std::vector<double> pore_volume_, node_volume_, node_volume_prev_, pore_rate_, conductance_;
   std::vector<double> pressure_;
+  // Scratch of a flow step, kept so that a step allocates nothing once sized.
+  std::vector<int> adj_start_, adj_, adj_fill_, stack_;
+  std::vector<double> solve_pressure_;
   std::vector<std::uint8_t> wet_, was_wet_;
   std::vector<std::size_t> index_of_id_;
   std::vector<double> well_rate_, well_volume_, well_peak_, well_peak_time_;

@@ -30,11 +30,6 @@ using Cb3 = CGAL::Triangulation_cell_base_with_info_3<int, Kernel>;
 using Tds3 = CGAL::Triangulation_data_structure_3<Vb3, Cb3>;
 using Delaunay3 = CGAL::Delaunay_triangulation_3<Kernel, Tds3>;
 
-std::uint64_t pair_key(std::int64_t a, std::int64_t b) {
-  if (a > b) std::swap(a, b);
-  return (static_cast<std::uint64_t>(a) << 32) | static_cast<std::uint64_t>(b);
-}
-
 PoreLattice build_3d(const Particles& p);
 
 Vec3 unit_or_zero(const Vec3& v) {

@@ -13,6 +13,7 @@
 // of the particles.
 #include <array>
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 #include "core/vec.hpp"
@@ -46,6 +47,12 @@ struct PoreLattice {
 // Delaunay triangulation of the particle centres (x, y in 2-D; x, y, z in
 // 3-D). Needs at least three (four) particles, not all on a line (plane);
 // throws std::invalid_argument otherwise.
+// Key of an unordered particle-id pair (ids below 2^32).
+inline std::uint64_t pair_key(std::int64_t a, std::int64_t b) {
+  if (a > b) std::swap(a, b);
+  return (static_cast<std::uint64_t>(a) << 32) | static_cast<std::uint64_t>(b);
+}
+
 PoreLattice build_pore_lattice(const Particles& p);
 
 // Area of a triangle pore not covered by its three discs: the triangle area

@@ -31,14 +31,6 @@ std::ostream& operator<<(std::ostream& os, Num n) {
 
 // One inline binary DataArray: a UInt64 byte count, then the data, each
 // base64-encoded on its own (VTK's layout for uncompressed binary data).
-template <class T>
-void data_array(std::ostream& os, const char* type, const char* name, int components, const std::vector<T>& v) {
-  const std::uint64_t bytes = v.size() * sizeof(T);
-  os << "        <DataArray type=\"" << type << "\" Name=\"" << name << "\" NumberOfComponents=\"" << components
-     << "\" format=\"binary\">\n          " << base64_encode(&bytes, sizeof bytes)
-     << base64_encode(v.data(), bytes) << "\n        </DataArray>\n";
-}
-
 std::ofstream open_out(const std::string& path) {
   std::ofstream f(path, std::ios::binary);
   if (!f) throw std::runtime_error("cannot write " + path);
@@ -165,29 +157,29 @@ void write_network_vtp(std::ostream& os, const FlowNetwork& net, const FlowBound
      << "    <Piece NumberOfPoints=\"" << n << "\" NumberOfVerts=\"0\" NumberOfLines=\"" << m
      << "\" NumberOfStrips=\"0\" NumberOfPolys=\"0\">\n"
      << "      <PointData Scalars=\"pressure\">\n";
-  data_array(os, "Float64", "pressure", 1, sol.pressure);
-  data_array(os, "Float64", "head", 1, sol.head);
-  data_array(os, "Float64", "aperture", 1, aperture);
-  data_array(os, "Float64", "initial_aperture", 1, initial);
-  data_array(os, "Float64", "boundary_flow", 1, sol.balance.boundary_flow);
-  data_array(os, "Int32", "cluster", 1, cluster);
-  data_array(os, "Int32", "fixed", 1, fixed);
-  data_array(os, "Int32", "sides", 1, sides);
+  vtk_data_array(os, "Float64", "pressure", 1, sol.pressure);
+  vtk_data_array(os, "Float64", "head", 1, sol.head);
+  vtk_data_array(os, "Float64", "aperture", 1, aperture);
+  vtk_data_array(os, "Float64", "initial_aperture", 1, initial);
+  vtk_data_array(os, "Float64", "boundary_flow", 1, sol.balance.boundary_flow);
+  vtk_data_array(os, "Int32", "cluster", 1, cluster);
+  vtk_data_array(os, "Int32", "fixed", 1, fixed);
+  vtk_data_array(os, "Int32", "sides", 1, sides);
   os << "      </PointData>\n      <CellData Scalars=\"flow\">\n";
-  data_array(os, "Float64", "flow", 1, sol.balance.segment_flow);
-  data_array(os, "Float64", "aperture", 1, seg_aperture);
-  data_array(os, "Float64", "length", 1, length);
-  data_array(os, "Float64", "conductance", 1, sol.conductance);
-  data_array(os, "Int32", "fracture", 1, fracture);
+  vtk_data_array(os, "Float64", "flow", 1, sol.balance.segment_flow);
+  vtk_data_array(os, "Float64", "aperture", 1, seg_aperture);
+  vtk_data_array(os, "Float64", "length", 1, length);
+  vtk_data_array(os, "Float64", "conductance", 1, sol.conductance);
+  vtk_data_array(os, "Int32", "fracture", 1, fracture);
   if (with_width) {
-    data_array(os, "Float64", "width", 1, width);
-    data_array(os, "Float64", "area", 1, area);
+    vtk_data_array(os, "Float64", "width", 1, width);
+    vtk_data_array(os, "Float64", "area", 1, area);
   }
   os << "      </CellData>\n      <Points>\n";
-  data_array(os, "Float64", "Points", 3, xyz);
+  vtk_data_array(os, "Float64", "Points", 3, xyz);
   os << "      </Points>\n      <Lines>\n";
-  data_array(os, "Int64", "connectivity", 1, connectivity);
-  data_array(os, "Int64", "offsets", 1, offsets);
+  vtk_data_array(os, "Int64", "connectivity", 1, connectivity);
+  vtk_data_array(os, "Int64", "offsets", 1, offsets);
   os << "      </Lines>\n    </Piece>\n  </PolyData>\n</VTKFile>\n";
 }
 
@@ -218,16 +210,16 @@ void write_fractures_vtp(std::ostream& os, const FractureSet& fractures, const D
      << "    <Piece NumberOfPoints=\"" << xyz.size() / 3 << "\" NumberOfVerts=\"0\" NumberOfLines=\"0\" "
      << "NumberOfStrips=\"0\" NumberOfPolys=\"" << offsets.size() << "\">\n"
      << "      <CellData Scalars=\"aperture\">\n";
-  data_array(os, "Int32", "fracture", 1, index);
-  data_array(os, "Int32", "set", 1, set);
-  data_array(os, "Float64", "aperture", 1, aperture);
-  data_array(os, "Float64", "area", 1, area);
-  data_array(os, "Int32", "isolated", 1, isolated);
+  vtk_data_array(os, "Int32", "fracture", 1, index);
+  vtk_data_array(os, "Int32", "set", 1, set);
+  vtk_data_array(os, "Float64", "aperture", 1, aperture);
+  vtk_data_array(os, "Float64", "area", 1, area);
+  vtk_data_array(os, "Int32", "isolated", 1, isolated);
   os << "      </CellData>\n      <Points>\n";
-  data_array(os, "Float64", "Points", 3, xyz);
+  vtk_data_array(os, "Float64", "Points", 3, xyz);
   os << "      </Points>\n      <Polys>\n";
-  data_array(os, "Int64", "connectivity", 1, connectivity);
-  data_array(os, "Int64", "offsets", 1, offsets);
+  vtk_data_array(os, "Int64", "connectivity", 1, connectivity);
+  vtk_data_array(os, "Int64", "offsets", 1, offsets);
   os << "      </Polys>\n    </Piece>\n  </PolyData>\n</VTKFile>\n";
 }
 

@@ -1,4 +1,8 @@
 #pragma once
+#include <cstdint>
+#include <cstring>
+#include <ostream>
+#include <vector>
 // Output of a network-flow solve: nodes.csv, segments.csv, network.vtp (VTK
 // XML PolyData, base64 binary, opens in ParaView) and flow_summary.json.
 #include <iosfwd>
@@ -75,5 +79,20 @@ void print_transient_report(std::ostream& os, const FlowCaseConfig& cfg, const F
 
 // RFC 4648 base64 (exposed for tests).
 std::string base64_encode(const void* data, std::size_t bytes);
+
+// One VTK XML DataArray in base64 binary: the UInt64 byte count and the
+// data encoded together as one base64 stream (VTK's reader decodes it so
+// when it reads a part of an array, e.g. the polys after the lines of a
+// PolyData's cell data; encoding the two separately shifts such reads).
+// `type` must name T's VTK type (Float64 for double, Int32, Int64, UInt8, ...).
+template <class T>
+void vtk_data_array(std::ostream& os, const char* type, const char* name, int components, const std::vector<T>& v) {
+  const std::uint64_t bytes = v.size() * sizeof(T);
+  std::string raw(sizeof bytes + bytes, '\0');
+  std::memcpy(raw.data(), &bytes, sizeof bytes);
+  if (bytes > 0) std::memcpy(raw.data() + sizeof bytes, v.data(), bytes);
+  os << "        <DataArray type=\"" << type << "\" Name=\"" << name << "\" NumberOfComponents=\"" << components
+     << "\" format=\"binary\">\n          " << base64_encode(raw.data(), raw.size()) << "\n        </DataArray>\n";
+}
 
 }  // namespace hfdem

@@ -1,5 +1,7 @@
 #include "io/lattice_output.hpp"
 
+#include "io/flow_output.hpp"
+
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -8,24 +10,6 @@
 #include <vector>
 
 namespace hfdem {
-
-namespace {
-
-template <class T>
-void ascii_array(std::ostream& os, const char* type, const char* name, int comps, const std::vector<T>& v) {
-  os << "        <DataArray type=\"" << type << "\" Name=\"" << name << "\" NumberOfComponents=\"" << comps
-     << "\" format=\"ascii\">\n         ";
-  for (const T& x : v) {
-    if constexpr (std::is_floating_point_v<T>) {
-      os << ' ' << (std::isfinite(x) ? x : std::numeric_limits<T>::quiet_NaN());
-    } else {
-      os << ' ' << static_cast<long long>(x);
-    }
-  }
-  os << "\n        </DataArray>\n";
-}
-
-}  // namespace
 
 void write_lattice_vtp(std::ostream& os, const LatticeFlow& flow, const Simulation& sim) {
   const Particles& p = sim.particles;
@@ -71,16 +55,15 @@ void write_lattice_vtp(std::ostream& os, const LatticeFlow& flow, const Simulati
     kind.push_back(0);
     broken.push_back(0);
   }
-  os.precision(12);
   auto cell_data = [&] {
-    ascii_array(os, "Float64", "pressure", 1, pressure);
-    ascii_array(os, "Int32", "wet", 1, wet);
-    ascii_array(os, "Float64", "pore_volume", 1, volume);
-    ascii_array(os, "Int32", "node", 1, node);
-    ascii_array(os, "Float64", "aperture", 1, aperture);
-    ascii_array(os, "Float64", "gap", 1, gap);
-    ascii_array(os, "Int32", "kind", 1, kind);
-    ascii_array(os, "Int32", "broken", 1, broken);
+    vtk_data_array(os, "Float64", "pressure", 1, pressure);
+    vtk_data_array(os, "Int32", "wet", 1, wet);
+    vtk_data_array(os, "Float64", "pore_volume", 1, volume);
+    vtk_data_array(os, "Int32", "node", 1, node);
+    vtk_data_array(os, "Float64", "aperture", 1, aperture);
+    vtk_data_array(os, "Float64", "gap", 1, gap);
+    vtk_data_array(os, "Int32", "kind", 1, kind);
+    vtk_data_array(os, "Int32", "broken", 1, broken);
   };
   if (lat.dim == Dim::three) {  // UnstructuredGrid: crack lines (VTK_LINE), then tetrahedra (VTK_TETRA)
     std::vector<std::int64_t> conn = line_conn, off = line_off;
@@ -95,11 +78,11 @@ void write_lattice_vtp(std::ostream& os, const LatticeFlow& flow, const Simulati
        << "      <CellData Scalars=\"pressure\">\n";
     cell_data();
     os << "      </CellData>\n      <Points>\n";
-    ascii_array(os, "Float64", "Points", 3, xyz);
+    vtk_data_array(os, "Float64", "Points", 3, xyz);
     os << "      </Points>\n      <Cells>\n";
-    ascii_array(os, "Int64", "connectivity", 1, conn);
-    ascii_array(os, "Int64", "offsets", 1, off);
-    ascii_array(os, "UInt8", "types", 1, types);
+    vtk_data_array(os, "Int64", "connectivity", 1, conn);
+    vtk_data_array(os, "Int64", "offsets", 1, off);
+    vtk_data_array(os, "UInt8", "types", 1, types);
     os << "      </Cells>\n    </Piece>\n  </UnstructuredGrid>\n</VTKFile>\n";
     return;
   }
@@ -111,13 +94,13 @@ void write_lattice_vtp(std::ostream& os, const LatticeFlow& flow, const Simulati
      << "      <CellData Scalars=\"pressure\">\n";
   cell_data();
   os << "      </CellData>\n      <Points>\n";
-  ascii_array(os, "Float64", "Points", 3, xyz);
+  vtk_data_array(os, "Float64", "Points", 3, xyz);
   os << "      </Points>\n      <Lines>\n";
-  ascii_array(os, "Int64", "connectivity", 1, line_conn);
-  ascii_array(os, "Int64", "offsets", 1, line_off);
+  vtk_data_array(os, "Int64", "connectivity", 1, line_conn);
+  vtk_data_array(os, "Int64", "offsets", 1, line_off);
   os << "      </Lines>\n      <Polys>\n";
-  ascii_array(os, "Int64", "connectivity", 1, poly_conn);
-  ascii_array(os, "Int64", "offsets", 1, poly_off);
+  vtk_data_array(os, "Int64", "connectivity", 1, poly_conn);
+  vtk_data_array(os, "Int64", "offsets", 1, poly_off);
   os << "      </Polys>\n    </Piece>\n  </PolyData>\n</VTKFile>\n";
 }
 

@@ -3,6 +3,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
+#include <numbers>
+#include <set>
+#include <stdexcept>
 #include <fstream>
 #include <string>
 
@@ -150,6 +154,99 @@ lattice_flow:
   EXPECT_NEAR(stored, 1e-4 * t, 1e-9 * 1e-4 * t);
   EXPECT_EQ(f.wet_pores(), f.lattice().pores.size());
   EXPECT_GT(f.well_pressure(0), f.pressure()[f.network().nodes.size() - 1]);
+}
+
+// The pipe law against a closed form: on a regular hexagonal lattice of
+// spacing L with one aperture e everywhere, the pores form a honeycomb
+// whose pipes have length b = L / sqrt(3) and conductance C = e^3 W /
+// (12 mu b). A linear pressure field balances at every pore (its three pipe
+// vectors sum to zero), so the network is an isotropic medium of
+// transmissivity sigma = (1 / area) sum C b b^T = C / sqrt(3)
+// = e^3 W / (12 mu L). Radial flow from a borehole to a drained outer
+// circle then has p(r) = p_0 - Q ln(r) / (2 pi sigma) away from the
+// boundaries: the slope of p against ln r, fitted over the pores at
+// 15 <= r <= 30 L, and the well's rate Q give sigma. Tolerance 1 %: the
+// discrete field deviates from the continuum one by O((L / r)^2) < 0.5 %
+// there, and the hexagonal lattice's transmissivity has no anisotropy.
+// The boundaries add resistance of their own (the well's pipes start at its
+// wall, the drained nodes sit on the convex hull's edges, past the jagged
+// rim of the disc): Q is 8 % below Thiem's with the geometric radii, as if
+// the well had radius 7.5 L instead of 8.1 and the outer circle 42 L
+// instead of 39.4 (measured; printed below).
+TEST(LatticeFlow, RadialFlowGivesTheLatticeTransmissivity) {
+  const double e = 0.01, mu = 1.0, pw = 1.0;
+  auto b = load_text("thiem", R"(
+name: thiem
+dimension: 2
+units: normalised
+particles:
+  packing: hex
+  nx: 90
+  ny: 104
+  radius: 0.5
+  radius_range: [0.998, 0.998]
+  shape: disc
+  diameter: 80
+  hole: {centre: [45.25, 44.75], radius: 8}
+material: {density: 1, modulus: 1, stiffness_ratio: 2.5, bond: {modulus: 1, criterion: none}}
+damping: 0.7
+time: {end_time: 1}
+fluid: {viscosity: 1, density: 1}
+lattice_flow:
+  residual_aperture: 0.01
+  sides: drained
+  fluid_forces: false
+  wells: [{position: [45.25, 44.75], radius: 8.2, pressure: 1}]
+)");
+  const LatticeFlow& f = *b->lattice;
+  const Particles& p = b->sim.particles;
+  auto X = [&](std::int64_t id) -> const Vec3& {
+    for (std::size_t i = 0; i < p.size(); ++i)
+      if (p.id[i] == id) return p.x[i];
+    throw std::out_of_range("id");
+  };
+  // The hole's centre and radius from its wall discs; the hull's radius.
+  std::set<std::int64_t> wall, hull;
+  for (std::size_t k = 0; k < f.lattice().pores.size(); ++k)
+    if (f.node_of_pore(k) == f.well_node(0))
+      for (int v = 0; v < 3; ++v) wall.insert(f.lattice().pores[k].particle[static_cast<std::size_t>(v)]);
+  for (const auto& ed : f.lattice().edges)
+    if (ed.right < 0) {
+      hull.insert(ed.a);
+      hull.insert(ed.b);
+    }
+  ASSERT_GT(wall.size(), 20u);
+  Vec3 c{};
+  for (auto id : wall) c += X(id);
+  c = c * (1.0 / static_cast<double>(wall.size()));
+  auto mean_radius = [&](const std::set<std::int64_t>& ids) {
+    double r = 0;
+    for (auto id : ids) r += norm(X(id) - c);
+    return r / static_cast<double>(ids.size());
+  };
+  // Least-squares slope of p against ln r over the annulus.
+  double sx = 0, sy = 0, sxx = 0, sxy = 0;
+  int n = 0;
+  for (std::size_t k = 0; k < f.network().nodes.size(); ++k) {
+    const double r = norm(f.network().nodes[k].position - c);
+    if (r < 15 || r > 30) continue;
+    const double x = std::log(r), y = f.pressure()[k];
+    sx += x;
+    sy += y;
+    sxx += x * x;
+    sxy += x * y;
+    ++n;
+  }
+  ASSERT_GT(n, 1000);
+  const double slope = (n * sxy - sx * sy) / (n * sxx - sx * sx);
+  const double sigma = -f.well_rate(0) / (2 * std::numbers::pi * slope);
+  const double sigma_exact = e * e * e / (12 * mu * 1.0);
+  const double rw = mean_radius(wall), R = mean_radius(hull);
+  const double q_thiem = 2 * std::numbers::pi * sigma_exact * pw / std::log(R / rw);
+  std::printf("lattice transmissivity %.6e, closed form %.6e, error %+.5f; Q %.5e, Thiem with r_w = %.3f, R = %.3f: "
+              "%.5e (%+.4f)\n", sigma, sigma_exact, sigma / sigma_exact - 1, f.well_rate(0), rw, R, q_thiem,
+              f.well_rate(0) / q_thiem - 1);
+  EXPECT_NEAR(sigma / sigma_exact, 1.0, 0.01);
 }
 
 TEST(LatticeFlow, BadInputNamesTheKey) {
