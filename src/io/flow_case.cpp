@@ -39,14 +39,7 @@ void parse_transient_wells(const CaseNode& flow, FlowSettings& s) {
   for (std::size_t k = 0; k < items.size() && k < s.wells.size(); ++k) {
     const CaseNode& w = items[k];
     WellSpec& well = s.wells[k];
-    if (w.has("pressure_limit")) {
-      if (well.control != WellControl::rate)
-        w.fail_key("pressure_limit", "only a rate well has a pressure limit (a pressure well holds its pressure)");
-      well.pressure_limit = w.number("pressure_limit", dim::stress);
-      if (!std::isfinite(well.pressure_limit)) w.fail_key("pressure_limit", "must be a finite pressure");
-    }
-    well.shut_in = w.number_or("shut_in", well.shut_in, dim::time);
-    if (w.has("shut_in")) w.require_nonnegative("shut_in", well.shut_in);
+    parse_well_limits(w, well.control == WellControl::rate, well.pressure_limit, well.shut_in);
     well.storage = w.number_or("storage", 0.0, storage_capacity);
     w.require_nonnegative("storage", well.storage);
     if (!std::isfinite(well.storage)) w.fail_key("storage", "must be finite");
@@ -315,6 +308,16 @@ DomainConfig parse_domain(CaseNode domain) {
   d.thickness = domain.number_or("thickness", 1.0, dim::length);
   domain.require_positive("thickness", d.thickness);
   return d;
+}
+
+void parse_well_limits(const CaseNode& w, bool rate, double& pressure_limit, double& shut_in) {
+  if (w.has("pressure_limit")) {
+    if (!rate) w.fail_key("pressure_limit", "only a rate well has a pressure limit (a pressure well holds its pressure)");
+    pressure_limit = w.number("pressure_limit", dim::stress);
+    if (!std::isfinite(pressure_limit)) w.fail_key("pressure_limit", "must be a finite pressure");
+  }
+  shut_in = w.number_or("shut_in", shut_in, dim::time);
+  if (w.has("shut_in")) w.require_nonnegative("shut_in", shut_in);
 }
 
 FluidProperties parse_fluid(CaseNode fluid) {

@@ -94,6 +94,11 @@ struct FlowCaseConfig {
 
 DomainConfig parse_domain(CaseNode domain);
 FluidProperties parse_fluid(CaseNode fluid);
+
+// The keys of a well shared by the flow and lattice-flow cases:
+// `pressure_limit` (rate wells only, a finite stress) and `shut_in` (a time
+// >= 0). Leaves the values as they are when a key is absent.
+void parse_well_limits(const CaseNode& well, bool rate, double& pressure_limit, double& shut_in);
 // `base_dir`: where relative CSV paths start (the case file's folder).
 FractureSet parse_fractures(CaseNode fractures, const DomainBox& domain, const std::string& base_dir);
 // `three_d`: the boundary may also name zmin and zmax (default: all six

@@ -1,5 +1,7 @@
 #include "io/lattice_case.hpp"
 
+#include "io/flow_case.hpp"
+
 #include <cmath>
 
 namespace hfdem {
@@ -43,23 +45,14 @@ LatticeCaseConfig parse_lattice_flow(const CaseNode& n) {
         if (!std::isfinite(well.rate)) w.fail_key("rate", "must be finite");
         for (const char* k : {"pressure_rate", "ramp_start"})
           if (w.has(k)) w.fail_key(k, "only a pressure well ramps its pressure");
-        if (w.has("pressure_limit")) {
-          well.pressure_limit = w.number("pressure_limit", dim::stress);
-          if (!std::isfinite(well.pressure_limit)) w.fail_key("pressure_limit", "must be a finite pressure");
-        }
       } else {
         well.control = TransientWellControl::pressure;
         well.pressure = w.number("pressure", dim::stress);
         well.pressure_rate = w.number_or("pressure_rate", 0.0, dim::stress_rate);
         well.ramp_start = w.number_or("ramp_start", 0.0, dim::time);
         w.require_nonnegative("ramp_start", well.ramp_start);
-        if (w.has("pressure_limit"))
-          w.fail_key("pressure_limit", "only a rate well has a pressure limit (a pressure well holds its pressure)");
       }
-      if (w.has("shut_in")) {
-        well.shut_in_time = w.number("shut_in", dim::time);
-        w.require_nonnegative("shut_in", well.shut_in_time);
-      }
+      parse_well_limits(w, well.control == TransientWellControl::rate, well.pressure_limit, well.shut_in_time);
       f.wells.push_back(well);
     }
   }
