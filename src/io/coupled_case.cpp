@@ -81,8 +81,8 @@ std::unique_ptr<BuiltCase> load_case(const std::string& path) {
     out->flow.fluid = parse_fluid(root.child("fluid"));
     out->lattice_config = parse_lattice_flow(root.child("lattice_flow"));
     if (root.has("fractures")) fractures_node = root.child("fractures");
-    if (auto o = root.optional_child("output"))
-      if (o->has("maps_at")) out->config.output.maps_at = o->numbers("maps_at", dim::time);
+    // output.maps_at (the paper's figure maps) belongs to the network mode:
+    // left unread here, it is reported as an unknown key.
   } else if (coupled) {
     if (out->config.dim != Dim::two)
       root.fail_key("fractures", "the coupled flow model runs in 2-D (dimension: 2)");

@@ -2,6 +2,8 @@
 // balance, symmetry) and 16 (Thiem radial flow in a dense regular network).
 #include <gtest/gtest.h>
 
+#include "flow_checks.hpp"
+
 #include <cmath>
 #include <cstdio>
 
@@ -109,24 +111,7 @@ TEST(Verification13, MassBalanceAtEveryNodeAndSymmetricMatrix) {
   EXPECT_LT(sol.balance.max_residual_relative, 1e-12);
   EXPECT_LT(sol.balance.mass_balance_relative, 1e-12);
   EXPECT_GT(sol.balance.total_inflow, 0);
-  for (std::size_t i = 0; i < net.nodes.size(); ++i)
-    if (!bc.is_fixed(i) && std::isfinite(sol.pressure[i])) {
-      double scale = std::abs(bc.source[i]);
-      for (std::size_t s = 0; s < net.segments.size(); ++s)
-        if (net.segments[s].a == static_cast<int>(i) || net.segments[s].b == static_cast<int>(i))
-          scale += sol.conductance[s] * (std::abs(sol.pressure[net.segments[s].a]) + std::abs(sol.pressure[net.segments[s].b]));
-      EXPECT_LE(std::abs(sol.balance.node_residual[i]), 1e-12 * scale) << i;
-    }
-  // The transmissivity matrix is exactly symmetric (the same C_s is added to
-  // (a,b) and (b,a)), with positive diagonal and non-positive off-diagonal.
-  const Eigen::SparseMatrix<double>& a = solver.matrix();
-  const Eigen::SparseMatrix<double> at = a.transpose();
-  EXPECT_EQ((a - at).norm(), 0.0);
-  for (int k = 0; k < a.outerSize(); ++k)
-    for (Eigen::SparseMatrix<double>::InnerIterator it(a, k); it; ++it) {
-      if (it.row() == it.col()) EXPECT_GT(it.value(), 0.0);
-      else EXPECT_LE(it.value(), 0.0);
-    }
+  test::expect_node_balance_and_symmetric_matrix(net, bc, sol, solver);
 }
 
 TEST(Verification16, ThiemRadialFlowInADenseSquareNetwork) {

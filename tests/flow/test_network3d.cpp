@@ -5,6 +5,8 @@
 // fractures reported, the transient solve's steady limit.
 #include <gtest/gtest.h>
 
+#include "flow_checks.hpp"
+
 #include <cmath>
 #include <cstdio>
 
@@ -274,23 +276,7 @@ TEST(Network3D, MassBalanceAtEveryNodeAndSymmetricMatrix) {
               "max node residual %.3g, mass balance %.3g\n",
               net.nodes.size(), net.segments.size(), sol.report.clusters, sol.report.clusters_isolated,
               sol.report.nodes_isolated, sol.balance.max_residual_relative, sol.balance.mass_balance_relative);
-  for (std::size_t i = 0; i < net.nodes.size(); ++i)
-    if (!bc.is_fixed(i) && std::isfinite(sol.pressure[i])) {
-      double scale = std::abs(bc.source[i]);
-      for (std::size_t s = 0; s < net.segments.size(); ++s)
-        if (net.segments[s].a == static_cast<int>(i) || net.segments[s].b == static_cast<int>(i))
-          scale += sol.conductance[s] *
-                   (std::abs(sol.pressure[net.segments[s].a]) + std::abs(sol.pressure[net.segments[s].b]));
-      EXPECT_LE(std::abs(sol.balance.node_residual[i]), 1e-12 * scale) << i;
-    }
-  const Eigen::SparseMatrix<double>& a = solver.matrix();
-  const Eigen::SparseMatrix<double> at = a.transpose();
-  EXPECT_EQ((a - at).norm(), 0.0);
-  for (int k = 0; k < a.outerSize(); ++k)
-    for (Eigen::SparseMatrix<double>::InnerIterator it(a, k); it; ++it) {
-      if (it.row() == it.col()) EXPECT_GT(it.value(), 0.0);
-      else EXPECT_LE(it.value(), 0.0);
-    }
+  test::expect_node_balance_and_symmetric_matrix(net, bc, sol, solver);
 }
 
 TEST(Network3D, IsolatedFractureAndClusterAreReported) {
