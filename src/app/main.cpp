@@ -135,6 +135,7 @@ int cmd_run(const std::string& path, std::string out, bool force, bool quiet, co
   // Lattice-flow runs write no checkpoints yet (the pore state is not in them).
   opt.checkpoints = built->lattice ? nullptr : &checkpoints;
   opt.stop = &g_stop_signal;
+  if (const char* k = std::getenv("HFDEM_TEST_KILL_AT_STEP")) opt.kill_at_step = std::atoll(k);
   RunSummary s;
   {
     StopSignals signals;

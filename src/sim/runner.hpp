@@ -83,6 +83,11 @@ struct RunOptions {
   // Polled before every step; nonzero (set by a signal handler): a
   // checkpoint is saved and the run stops with stop_reason "interrupted".
   const volatile std::sig_atomic_t* stop = nullptr;
+  // Test hook (the command line sets it from HFDEM_TEST_KILL_AT_STEP): the
+  // process kills itself with SIGKILL right after step kill_at_step, after any
+  // series row and checkpoint of that step, so kill-and-restart tests stop the
+  // run at a step they choose instead of by timing. 0: never.
+  std::int64_t kill_at_step = 0;
 };
 
 // Runs to the end. Throws PhysicsError when the state becomes unphysical
