@@ -53,9 +53,7 @@ int cmd_check(const std::string& path) {
   RunControl rc = plan_run(b->config, b->sim);
   std::cout << path << ": ok. " << describe(*b) << ", dt = " << b->setup.dt << " (critical estimate "
             << b->setup.dt_crit << "), up to " << rc.max_steps << " steps";
-  if (b->lattice)
-    std::cout << ", no checkpoints (lattice flow)";
-  else if (const std::int64_t every = checkpoint_interval(b->config, rc); every > 0)
+  if (const std::int64_t every = checkpoint_interval(b->config, rc); every > 0)
     std::cout << ", a checkpoint every " << every << " steps";
   std::cout << std::endl;
   return 0;
@@ -100,12 +98,9 @@ int cmd_run(const std::string& path, std::string out, bool force, bool quiet, co
   CaseIdentity id = case_identity(path);
   std::optional<CheckpointState> ck;
   std::string previous_dir;
-  if (!restart.empty() && built->lattice)
-    throw InputError("lattice_flow", SourceMark{path, 0, 0},
-                     "a lattice-flow run cannot be restarted yet (its checkpoints do not hold the pore pressures)");
   if (!restart.empty()) {
     ck = read_checkpoint(restart, id);
-    check_checkpoint_fits(*ck, c, sim, coupling);
+    check_checkpoint_fits(*ck, c, sim, coupling, built->lattice.get());
     previous_dir = checkpoint_run_dir(restart);
     if (out.empty()) out = previous_dir;
     std::filesystem::create_directories(std::filesystem::path(out) / "vtk");
@@ -129,11 +124,11 @@ int cmd_run(const std::string& path, std::string out, bool force, bool quiet, co
     writer.set_restarted_from(restart);
   }
   Checkpointer checkpoints(out, c.checkpoint.keep, id, writer, coupling, [&con](const std::string& l) { con.say(l); });
+  checkpoints.set_lattice(built->lattice.get());
   if (ck) checkpoints.resume(std::move(*ck));
   ProgressWriter pw(writer, con);
   RunOptions opt;
-  // Lattice-flow runs write no checkpoints yet (the pore state is not in them).
-  opt.checkpoints = built->lattice ? nullptr : &checkpoints;
+  opt.checkpoints = &checkpoints;
   opt.stop = &g_stop_signal;
   if (const char* k = std::getenv("HFDEM_TEST_KILL_AT_STEP")) opt.kill_at_step = std::atoll(k);
   RunSummary s;

@@ -1,6 +1,7 @@
 #include "coupling/lattice_flow.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -266,8 +267,10 @@ void LatticeFlow::update_geometry(const Simulation& sim, bool all) {
     double ap = 0;
     switch (kind_[e]) {
       case intact_bond: ap = cfg_.residual_aperture; break;
-      case broken_bond: ap = cfg_.residual_aperture + std::max(0.0, g); break;
       case natural_fracture: ap = cfg_.fracture_aperture + std::max(0.0, g); break;
+      // A broken bond opens by the gap gained since the flow started (the
+      // bonds are made before), as a never-bonded pair does: not by the
+      // pair's initial gap (up to ~0.12 d with perturbed radii).
       default: ap = cfg_.residual_aperture + std::max(0.0, g - gap0_[e]); break;
     }
     aperture_[e] = std::min(ap, cfg_.max_aperture);
@@ -336,8 +339,13 @@ void LatticeFlow::mark_wet(const Simulation& sim) {
       adj[static_cast<std::size_t>(fill[static_cast<std::size_t>(s.b)]++)] = s.a;
     }
   stack.clear();
+  // Transient: fluid that was once in a pore stays there (trapped fluid
+  // keeps its mass, its pressure follows its volume, it keeps loading the
+  // particles); wet pores are those reached from a well, a drained side or
+  // a pore wet before. Steady (incompressible): only the reached ones.
+  const bool keep = cfg_.compressibility > 0;
   for (std::size_t k = 0; k < nn; ++k)
-    if (k < cfg_.wells.size() || bc_.is_fixed(k)) {
+    if (k < cfg_.wells.size() || bc_.is_fixed(k) || (keep && was_wet_[k])) {
       wet_[k] = 1;
       stack.push_back(static_cast<int>(k));
     }
@@ -377,8 +385,15 @@ void LatticeFlow::solve(double dt) {
   if (transient_) {
     std::vector<double>& rate = pore_rate_;
     rate.assign(nn, 0.0);
+    // The mass balance of a linear fluid, rho = rho_0 (1 + c_f (p - p_init)):
+    // (rho V)^{n+1} - (rho V)^n = rho_0 [c_f V^{n+1} (p^{n+1} - p^n)
+    //                              + (1 + c_f (p^n - p_init)) (V^{n+1} - V^n)],
+    // an identity: with the storage c_f V^{n+1} and this rate, a step
+    // conserves the fluid's mass to round-off (a trapped pocket's exactly).
     for (std::size_t k = 0; k < nn; ++k)
-      if (wet_[k]) rate[k] = (node_volume_[k] - node_volume_prev_[k]) / dt;
+      if (wet_[k])
+        rate[k] = (node_volume_[k] - node_volume_prev_[k]) / dt *
+                  (1 + cfg_.compressibility * (pressure_[k] - cfg_.initial_pressure));
     transient_->set_pore_volume_rate(rate);
     for (std::size_t w = 0; w < nw; ++w)
       if (cfg_.wells[w].control == TransientWellControl::pressure && cfg_.wells[w].pressure_rate != 0) {
@@ -460,6 +475,37 @@ void LatticeFlow::apply_forces(Simulation& sim) const {
       p.f_ext[d] += f[3];
     }
   }
+  // Drained sides: their fluid (at the side pressure) acts on the hull
+  // particles' outer boundary, so one pressure everywhere, the sides
+  // included, gives no net force on any particle.
+  const double dps = cfg_.boundary_pressure - cfg_.initial_pressure;
+  if (!cfg_.drained || dps == 0) return;
+  for (const auto& th : lattice_.throats) {
+    if (th.right >= 0) continue;
+    const auto& q = lattice_.pores[static_cast<std::size_t>(th.left)].particle;
+    const auto& e0 = lattice_.edges[static_cast<std::size_t>(th.pair[0])];
+    std::array<std::int64_t, 3> ids{e0.a, e0.b, -1};
+    if (lattice_.dim == Dim::three) ids[2] = lattice_.edges[static_cast<std::size_t>(th.pair[1])].b;
+    std::int64_t in = -1;
+    for (int v = 0; v < lattice_.corners(); ++v) {
+      const std::int64_t id = q[static_cast<std::size_t>(v)];
+      if (id != ids[0] && id != ids[1] && id != ids[2]) in = id;
+    }
+    const Vec3& xin = p.x[I(in)];
+    const std::size_t a = I(ids[0]), b = I(ids[1]);
+    if (lattice_.dim == Dim::two) {
+      const auto f = hull_edge_pressure_forces(p.x[a], p.radius[a], p.x[b], p.radius[b], xin, dps);
+      p.f_ext[a] += f[0];
+      p.f_ext[b] += f[1];
+    } else {
+      const std::size_t c = I(ids[2]);
+      const auto f = hull_facet_pressure_forces({p.x[a], p.x[b], p.x[c]}, {p.radius[a], p.radius[b], p.radius[c]},
+                                                xin, dps);
+      p.f_ext[a] += f[0];
+      p.f_ext[b] += f[1];
+      p.f_ext[c] += f[2];
+    }
+  }
 }
 
 void LatticeFlow::before_forces(Simulation& sim) {
@@ -485,6 +531,77 @@ std::size_t LatticeFlow::wet_pores() const {
   std::size_t n = 0;
   for (std::size_t k = 0; k < lattice_.pores.size(); ++k) n += wet_[static_cast<std::size_t>(node_of_pore_[k])];
   return n;
+}
+
+LatticeFlow::State LatticeFlow::state() const {
+  State s;
+  s.edge_bond = edge_bond_;
+  s.kind = kind_;
+  s.wet = wet_;
+  s.gap0 = gap0_;
+  s.gap = gap_;
+  s.aperture = aperture_;
+  s.segment_aperture.reserve(net_.segments.size());
+  for (const auto& g : net_.segments) s.segment_aperture.push_back(g.aperture);
+  s.pore_volume = pore_volume_;
+  s.node_volume = node_volume_;
+  s.node_volume_prev = node_volume_prev_;
+  s.pressure = pressure_;
+  s.well_rate = well_rate_;
+  s.well_volume = well_volume_;
+  s.well_peak = well_peak_;
+  s.well_peak_time = well_peak_time_;
+  s.last_time = last_time_;
+  s.t0 = t0_;
+  s.worst_balance = worst_balance_;
+  s.steps_since = steps_since_;
+  s.solves = solves_;
+  s.transient = transient_ != nullptr;
+  if (transient_) s.flow = transient_->state();
+  return s;
+}
+
+void LatticeFlow::restore(const State& s) {
+  const std::size_t ne = lattice_.edges.size(), np = lattice_.pores.size(), nn = net_.nodes.size();
+  const std::size_t nw = cfg_.wells.size();
+  auto need = [](bool ok, const std::string& what) {
+    if (!ok) throw std::invalid_argument("the saved lattice flow does not fit the case as built: " + what);
+  };
+  need(s.edge_bond.size() == ne && s.kind.size() == ne && s.gap0.size() == ne && s.gap.size() == ne &&
+           s.aperture.size() == ne,
+       std::to_string(s.kind.size()) + " lattice edges saved, " + std::to_string(ne) + " built");
+  need(s.pore_volume.size() == np, std::to_string(s.pore_volume.size()) + " pores saved, " + std::to_string(np) +
+                                       " built");
+  need(s.wet.size() == nn && s.node_volume.size() == nn && s.node_volume_prev.size() == nn && s.pressure.size() == nn,
+       std::to_string(s.pressure.size()) + " flow nodes saved, " + std::to_string(nn) + " built");
+  need(s.segment_aperture.size() == net_.segments.size(),
+       std::to_string(s.segment_aperture.size()) + " pipes saved, " + std::to_string(net_.segments.size()) + " built");
+  need(s.well_rate.size() == nw && s.well_volume.size() == nw && s.well_peak.size() == nw &&
+           s.well_peak_time.size() == nw,
+       std::to_string(s.well_rate.size()) + " wells saved, " + std::to_string(nw) + " built");
+  need(s.transient == (transient_ != nullptr), "a transient flow in one and a steady flow in the other");
+  if (transient_) transient_->restore(s.flow);  // checks its own sizes first
+  edge_bond_ = s.edge_bond;
+  kind_ = s.kind;
+  wet_ = s.wet;
+  gap0_ = s.gap0;
+  gap_ = s.gap;
+  aperture_ = s.aperture;
+  for (std::size_t k = 0; k < net_.segments.size(); ++k) net_.segments[k].aperture = s.segment_aperture[k];
+  pore_volume_ = s.pore_volume;
+  node_volume_ = s.node_volume;
+  node_volume_prev_ = s.node_volume_prev;
+  for (std::size_t k = 0; k < nn; ++k) net_.nodes[k].volume = wet_[k] ? node_volume_[k] : 0.0;
+  pressure_ = s.pressure;
+  well_rate_ = s.well_rate;
+  well_volume_ = s.well_volume;
+  well_peak_ = s.well_peak;
+  well_peak_time_ = s.well_peak_time;
+  last_time_ = s.last_time;
+  t0_ = s.t0;
+  worst_balance_ = s.worst_balance;
+  steps_since_ = s.steps_since;
+  solves_ = s.solves;
 }
 
 }  // namespace hfdem

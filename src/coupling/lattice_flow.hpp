@@ -12,10 +12,12 @@
 //            the edge's two particles, cubic law C = e^3 W / (12 mu L), L the
 //            distance between the pores' centroids, with the aperture
 //              intact bond                  e = e_res
-//              broken bond                  e = e_res + max(0, g)
+//              broken bond                  e = e_res + max(0, g - g0)
 //              cut by a natural fracture    e = e_frac + max(0, g)
 //              never bonded                 e = e_res + max(0, g - g0)
-//            g = |x_a - x_b| - r_a - r_b the gap now, g0 at the start;
+//            g = |x_a - x_b| - r_a - r_b the gap now, g0 = max(0, g) at the
+//            start (a broken bond opens by the gap it gained, not by the
+//            gap it was made across);
 //            e <= e_max. e_res is the matrix's residual aperture (0: an
 //            impermeable matrix). In 3-D a pipe crosses a triangular face:
 //            its aperture is the largest of its three pairs', its width w
@@ -33,11 +35,18 @@
 //            the particles move; backward Euler), every `interval` steps
 //   forces   the pressure change p - p_init of each wet pore on its three
 //            discs (pore_pressure_forces; per unit thickness, as 2-D DEM
-//            forces are): uniform pressure around a disc gives no net force
+//            forces are), and of drained sides, p_side - p_init, on the
+//            hull particles' outer boundary (hull_edge_pressure_forces):
+//            one pressure everywhere, the sides included, gives no net
+//            force on any particle
 //
 // Only wet pores take part: those joined to a well or a drained side by
 // pipes of positive aperture. A dry pore keeps p_init and exerts nothing; it
 // becomes wet when a pipe to it opens (its fluid then starts at p_init).
+// Transient: a wet pore stays wet when its pipes close (trapped fluid keeps
+// its mass, rho = rho_0 (1 + c_f (p - p_init)): its pressure follows its
+// volume, it keeps loading the particles and rejoins with that state).
+// Steady (incompressible): a pore cut off from the wells and sides is dry.
 #include <cstdint>
 #include <functional>
 #include <limits>
@@ -81,6 +90,24 @@ struct LatticeFlowConfig {
 
 class LatticeFlow : public StepHook {
  public:
+  // Everything a later flow step reads that start() does not rebuild from
+  // the case (for checkpoints; io/checkpoint.cpp).
+  struct State {
+    std::vector<std::int64_t> edge_bond;
+    std::vector<std::uint8_t> kind, wet;
+    std::vector<double> gap0, gap, aperture, segment_aperture;
+    std::vector<double> pore_volume, node_volume, node_volume_prev, pressure;
+    std::vector<double> well_rate, well_volume, well_peak, well_peak_time;
+    double last_time = 0, t0 = 0, worst_balance = 0;
+    std::int64_t steps_since = 0, solves = 0;
+    bool transient = false;
+    TransientFlow::State flow;  // transient only
+  };
+  State state() const;
+  // Overwrites the state of a flow started on the same case (start() done).
+  // Throws std::invalid_argument when the sizes do not fit.
+  void restore(const State& s);
+
   // `natural(xa, xb)`: true when the segment between two particle centres
   // crosses a natural fracture (nullptr: none). Throws std::invalid_argument
   // for a bad configuration (e.g. a well outside the lattice, rate wells

@@ -278,4 +278,31 @@ std::array<Vec3, 3> pore_pressure_forces(const Vec3& xa, double ra, const Vec3& 
   return f;
 }
 
+std::array<Vec3, 2> hull_edge_pressure_forces(const Vec3& xa, double ra, const Vec3& xb, double rb,
+                                              const Vec3& inside, double p) {
+  const Vec3 d = xb - xa;
+  const double len = norm(d);
+  if (!(len > 0)) return {};
+  Vec3 n{-d.y / len, d.x / len, 0.0};
+  if (dot(n, inside - xa) < 0) n = n * -1.0;
+  return {n * (p * std::min(ra, len)), n * (p * std::min(rb, len))};
+}
+
+std::array<Vec3, 3> hull_facet_pressure_forces(const std::array<Vec3, 3>& x, const std::array<double, 3>& r,
+                                               const Vec3& inside, double p) {
+  std::array<Vec3, 3> f{};
+  Vec3 n = cross(x[1] - x[0], x[2] - x[0]);
+  const double len = norm(n);
+  if (!(len > 0)) return f;
+  n = n / len;
+  if (dot(n, inside - x[0]) < 0) n = n * -1.0;
+  for (std::size_t k = 0; k < 3; ++k) {
+    const Vec3 u = x[(k + 1) % 3] - x[k], v = x[(k + 2) % 3] - x[k];
+    const double theta = std::atan2(norm(cross(u, v)), dot(u, v));
+    const double rr = std::min({r[k], norm(u), norm(v)});
+    f[k] = n * (p * 0.5 * theta * rr * rr);
+  }
+  return f;
+}
+
 }  // namespace hfdem

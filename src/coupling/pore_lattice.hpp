@@ -85,4 +85,23 @@ double pore_volume_3d(const std::array<Vec3, 4>& x, const std::array<double, 4>&
 // outward normal of face f. Faces shared by two pores of one pressure cancel.
 std::array<Vec3, 4> pore_pressure_forces_3d(const std::array<Vec3, 4>& x, const std::array<double, 4>& r, double p);
 
+// Force of a uniform pressure p outside the convex hull (a drained side's
+// fluid) on the two discs of the hull edge (a, b); `inside` is any point on
+// the hull's side of the edge (the third corner of the edge's pore). The
+// outer arc of a hull disc and the two segments of length min(r, edge) along
+// its hull edges close a region, so the arc's force is p times the sum of
+// those segments' normals pointing into the hull: per edge and disc,
+// p min(r, |ab|) n_in. With the chords of pore_pressure_forces (which split
+// the same way) they close a polygon: one pressure in the pores and outside
+// gives no net force on any disc, the hull's included.
+std::array<Vec3, 2> hull_edge_pressure_forces(const Vec3& xa, double ra, const Vec3& xb, double rb,
+                                              const Vec3& inside, double p);
+
+// 3-D: the same for the three spheres of a hull facet (x[0..2]): sphere k
+// gets p (theta_k rr_k^2 / 2) n_in, theta_k the facet's angle at k, rr_k its
+// radius cut to the facet's two edges at k (as in pore_pressure_forces_3d),
+// n_in the facet's unit normal towards `inside` (the fourth corner of its pore).
+std::array<Vec3, 3> hull_facet_pressure_forces(const std::array<Vec3, 3>& x, const std::array<double, 3>& r,
+                                               const Vec3& inside, double p);
+
 }  // namespace hfdem

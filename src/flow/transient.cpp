@@ -326,4 +326,67 @@ void TransientFlow::set_well(std::size_t k, const TransientWell& w) {
   wells_[k] = w;
 }
 
+TransientFlow::State TransientFlow::state() const {
+  State s;
+  s.time = time_;
+  s.pressure = pressure_;
+  s.storage = storage_;
+  s.conductance = conductance_;
+  s.pore_rate = pore_rate_;
+  s.delta = delta_;
+  s.solved.assign(solved_.begin(), solved_.end());
+  s.well_state = well_state_;
+  s.well_rate = well_rate_;
+  s.well_volume = well_volume_;
+  s.well_peak = well_peak_;
+  s.well_peak_time = well_peak_time_;
+  for (const TransientWell& w : wells_)
+    s.well_target.insert(s.well_target.end(), {w.rate, w.pressure, w.pressure_limit, w.shut_in_time, w.storage});
+  s.injected = injected_;
+  s.stored = stored_;
+  s.pore = pore_;
+  s.outflow = outflow_;
+  s.max_step_balance = max_step_balance_;
+  s.steps = steps_;
+  s.factorizations = factorizations_;
+  return s;
+}
+
+void TransientFlow::restore(const State& s) {
+  const std::size_t n = net_.nodes.size(), m = wells_.size();
+  require(s.pressure.size() == n && s.storage.size() == n && s.delta.size() == n && s.solved.size() == n &&
+              (s.pore_rate.empty() || s.pore_rate.size() == n) && s.conductance.size() == net_.segments.size(),
+          "a saved state of " + std::to_string(s.pressure.size()) + " nodes for a network of " + std::to_string(n));
+  require(s.well_state.size() == m && s.well_rate.size() == m && s.well_volume.size() == m &&
+              s.well_peak.size() == m && s.well_peak_time.size() == m && s.well_target.size() == 5 * m,
+          "a saved state of " + std::to_string(s.well_state.size()) + " wells for " + std::to_string(m));
+  time_ = s.time;
+  pressure_ = s.pressure;
+  storage_ = s.storage;
+  conductance_ = s.conductance;
+  pore_rate_ = s.pore_rate;
+  delta_ = s.delta;
+  solved_.assign(s.solved.begin(), s.solved.end());
+  well_state_ = s.well_state;
+  well_rate_ = s.well_rate;
+  well_volume_ = s.well_volume;
+  well_peak_ = s.well_peak;
+  well_peak_time_ = s.well_peak_time;
+  for (std::size_t k = 0; k < m; ++k) {
+    const double* t = &s.well_target[5 * k];
+    wells_[k].rate = t[0];
+    wells_[k].pressure = t[1];
+    wells_[k].pressure_limit = t[2];
+    wells_[k].shut_in_time = t[3];
+    wells_[k].storage = t[4];
+  }
+  injected_ = s.injected;
+  stored_ = s.stored;
+  pore_ = s.pore;
+  outflow_ = s.outflow;
+  max_step_balance_ = s.max_step_balance;
+  steps_ = static_cast<std::size_t>(s.steps);
+  factorizations_ = static_cast<std::size_t>(s.factorizations);
+}
+
 }  // namespace hfdem

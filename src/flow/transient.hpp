@@ -30,6 +30,7 @@
 // form keeps the round-off relative to the change of pressure, not to its
 // level, so the per-step mass balance holds to ~1e-14. As dt -> infinity a
 // step is the steady solve.
+#include <cstdint>
 #include <limits>
 #include <memory>
 #include <span>
@@ -102,6 +103,23 @@ struct TransientStepReport {
 
 class TransientFlow {
  public:
+  // What later steps read (checkpoints): the pressures, the warm start, the
+  // wells' controls and counters, the cumulative volumes. Conductances and
+  // storage are recomputed at each step.
+  struct State {
+    double time = 0;
+    std::vector<double> pressure, storage, conductance, pore_rate, delta;
+    std::vector<std::uint8_t> solved;
+    std::vector<WellState> well_state;
+    std::vector<double> well_rate, well_volume, well_peak, well_peak_time;
+    std::vector<double> well_target;  // per well: rate, pressure, pressure_limit, shut_in_time, storage
+    double injected = 0, stored = 0, pore = 0, outflow = 0, max_step_balance = 0;
+    std::uint64_t steps = 0, factorizations = 0;
+  };
+  State state() const;
+  // Throws std::invalid_argument when the sizes do not fit the network and wells.
+  void restore(const State& s);
+
   // `net` must outlive this object. Its node apertures and segments may
   // change between steps (conductances and storage are recomputed each
   // step, the solver rebuilds its pattern when the segments change); its

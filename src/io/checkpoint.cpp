@@ -134,6 +134,12 @@ class In {
                         std::to_string(p_ + len - stop) + " read");
   }
   std::size_t pos() const { return p_; }
+  // The next section's tag, not consumed (0 at the end).
+  std::uint32_t peek_tag() const {
+    std::uint32_t t = 0;
+    if (end_ - p_ >= sizeof t) std::memcpy(&t, b_.data() + p_, sizeof t);
+    return t;
+  }
 
  private:
   const std::string& b_;
@@ -204,6 +210,59 @@ FlowSolution get_solution(In& in) {
   return s;
 }
 
+// Section LATT: the lattice flow's state (LatticeFlow::State, and the
+// transient solver's when there is one).
+void put_lattice(Out& o, const LatticeFlow::State& s) {
+  o.vec(s.edge_bond);
+  o.vec(s.kind);
+  o.vec(s.wet);
+  for (const auto* v : {&s.gap0, &s.gap, &s.aperture, &s.segment_aperture, &s.pore_volume, &s.node_volume,
+                        &s.node_volume_prev, &s.pressure, &s.well_rate, &s.well_volume, &s.well_peak,
+                        &s.well_peak_time})
+    o.vec(*v);
+  for (double v : {s.last_time, s.t0, s.worst_balance}) o.put(v);
+  o.put<std::int64_t>(s.steps_since);
+  o.put<std::int64_t>(s.solves);
+  o.flag(s.transient);
+  if (!s.transient) return;
+  const TransientFlow::State& t = s.flow;
+  o.put(t.time);
+  for (const auto* v : {&t.pressure, &t.storage, &t.conductance, &t.pore_rate, &t.delta}) o.vec(*v);
+  o.vec(t.solved);
+  o.vec(t.well_state);
+  for (const auto* v : {&t.well_rate, &t.well_volume, &t.well_peak, &t.well_peak_time, &t.well_target}) o.vec(*v);
+  for (double v : {t.injected, t.stored, t.pore, t.outflow, t.max_step_balance}) o.put(v);
+  o.put<std::uint64_t>(t.steps);
+  o.put<std::uint64_t>(t.factorizations);
+}
+
+LatticeFlow::State get_lattice(In& in) {
+  LatticeFlow::State s;
+  s.edge_bond = in.vec<std::int64_t>();
+  s.kind = in.vec<std::uint8_t>();
+  s.wet = in.vec<std::uint8_t>();
+  for (auto* v : {&s.gap0, &s.gap, &s.aperture, &s.segment_aperture, &s.pore_volume, &s.node_volume,
+                  &s.node_volume_prev, &s.pressure, &s.well_rate, &s.well_volume, &s.well_peak, &s.well_peak_time})
+    *v = in.vec<double>();
+  for (double* v : {&s.last_time, &s.t0, &s.worst_balance}) *v = in.get<double>();
+  s.steps_since = in.get<std::int64_t>();
+  s.solves = in.get<std::int64_t>();
+  s.transient = in.flag();
+  if (!s.transient) return s;
+  TransientFlow::State& t = s.flow;
+  t.time = in.get<double>();
+  for (auto* v : {&t.pressure, &t.storage, &t.conductance, &t.pore_rate, &t.delta}) *v = in.vec<double>();
+  t.solved = in.vec<std::uint8_t>();
+  t.well_state = in.vec<WellState>();
+  for (const auto w : t.well_state)
+    if (static_cast<int>(w) < 0 || w > WellState::shut_in) in.bad("an unknown well state");
+  for (auto* v : {&t.well_rate, &t.well_volume, &t.well_peak, &t.well_peak_time, &t.well_target}) *v = in.vec<double>();
+  for (double* v : {&t.injected, &t.stored, &t.pore, &t.outflow, &t.max_step_balance}) *v = in.get<double>();
+  t.steps = in.get<std::uint64_t>();
+  t.factorizations = in.get<std::uint64_t>();
+  return s;
+}
+
 // The first key path where two YAML trees differ ("" when equal).
 std::string first_difference(const YAML::Node& a, const YAML::Node& b, const std::string& path) {
   auto sub = [&](const std::string& k) { return path.empty() ? k : path + "." + k; };
@@ -269,7 +328,7 @@ CaseIdentity case_identity(const std::string& case_path) {
 
 std::string encode_checkpoint(const CaseIdentity& id, const Simulation& sim, const LoadingTest* test,
                               const RunProgress& prog, const RunWriter::State& output,
-                              const HydroCoupling* coupling) {
+                              const HydroCoupling* coupling, const LatticeFlow* lattice) {
   Out o;
   o.b.reserve(256 * sim.particles.size() + 128 * sim.contacts.size() + 160 * sim.bonds.size() + 4096);
   o.b.append(kMagic, sizeof kMagic);
@@ -386,6 +445,7 @@ std::string encode_checkpoint(const CaseIdentity& id, const Simulation& sim, con
     o.put<std::int64_t>(s.solves);
     o.put(s.worst_balance);
   });
+  if (lattice) o.section(tag("LATT"), [&] { put_lattice(o, lattice->state()); });
   o.section(tag("END."), [] {});
   const std::uint64_t sum = fnv1a64(o.b.data(), o.b.size());
   o.put(sum);
@@ -558,6 +618,10 @@ CheckpointState decode_checkpoint(const std::string& bytes, const std::string& n
     s.solves = in.get<std::int64_t>();
     s.worst_balance = in.get<double>();
   });
+  if (in.peek_tag() == tag("LATT")) {
+    ck.lattice = true;
+    in.section(tag("LATT"), [&] { ck.lattice_state = get_lattice(in); });
+  }
   in.section(tag("END."), [] {});
   if (in.pos() != body) in.bad("bytes after the end section");
   return ck;
@@ -581,8 +645,26 @@ CheckpointState read_checkpoint(const std::string& path, const CaseIdentity& exp
   return ck;
 }
 
+namespace {
+// A lattice-flow checkpoint against the lattice as built (its pores, pipes
+// and wells); the sizes of every saved array are checked again on restore.
+template <class Refuse>
+void check_lattice_fits(const CheckpointState& ck, const LatticeFlow* lattice, Refuse refuse) {
+  if (ck.lattice != (lattice != nullptr)) refuse("a lattice-flow run in one and not the other");
+  if (!lattice) return;
+  const LatticeFlow::State& s = ck.lattice_state;
+  if (s.kind.size() != lattice->lattice().edges.size() || s.pore_volume.size() != lattice->lattice().pores.size() ||
+      s.pressure.size() != lattice->network().nodes.size() ||
+      s.segment_aperture.size() != lattice->network().segments.size())
+    refuse("a pore lattice of " + std::to_string(s.pore_volume.size()) + " pores and " +
+           std::to_string(s.segment_aperture.size()) + " pipes saved, " +
+           std::to_string(lattice->lattice().pores.size()) + " and " +
+           std::to_string(lattice->network().segments.size()) + " built");
+}
+}  // namespace
+
 void check_checkpoint_fits(const CheckpointState& ck, const CaseConfig& c, const Simulation& sim,
-                           const HydroCoupling* coupling) {
+                           const HydroCoupling* coupling, const LatticeFlow* lattice) {
   auto refuse = [&](const std::string& what) {
     throw InputError("--restart", {}, "checkpoint '" + ck.file + "' does not fit the case as built: " + what +
                                           " (was the case's data, e.g. a fracture file, changed?)");
@@ -619,10 +701,22 @@ void check_checkpoint_fits(const CheckpointState& ck, const CaseConfig& c, const
       refuse("a flow network of " + std::to_string(s.aperture.size()) + " nodes saved, " + std::to_string(n) +
              " built");
   }
+  check_lattice_fits(ck, lattice, refuse);
 }
 
+namespace {
+void restore_lattice(const CheckpointState& ck, LatticeFlow* lattice) {
+  if (!lattice || !ck.lattice) return;
+  try {
+    lattice->restore(ck.lattice_state);
+  } catch (const std::invalid_argument& e) {
+    throw InputError("--restart", {}, "checkpoint '" + ck.file + "': " + e.what());
+  }
+}
+}  // namespace
+
 void apply_checkpoint(CheckpointState&& ck, Simulation& sim, LoadingTest* test, RunProgress& progress,
-                      HydroCoupling* coupling) {
+                      HydroCoupling* coupling, LatticeFlow* lattice) {
   sim.time = ck.time;
   sim.step_count = ck.step;
   sim.integrator = ck.integrator;
@@ -653,6 +747,7 @@ void apply_checkpoint(CheckpointState&& ck, Simulation& sim, LoadingTest* test, 
       throw InputError("--restart", {}, "checkpoint '" + ck.file + "': " + e.what());
     }
   }
+  restore_lattice(ck, lattice);
 }
 
 std::string checkpoint_path(const std::string& run_dir, std::int64_t step) {
@@ -742,7 +837,7 @@ bool Checkpointer::restore(Simulation& sim, LoadingTest* test, RunProgress& prog
       if (e.path().extension() == ".tmp") stale.push_back(e.path());
     for (const auto& f : stale) fs::remove(f, ec);
   }
-  apply_checkpoint(std::move(pending_), sim, test, progress, coupling_);
+  apply_checkpoint(std::move(pending_), sim, test, progress, coupling_, lattice_);
   pending_ = CheckpointState{};
   return true;
 }
@@ -750,7 +845,7 @@ bool Checkpointer::restore(Simulation& sim, LoadingTest* test, RunProgress& prog
 void Checkpointer::save(const Simulation& sim, const LoadingTest* test, const RunProgress& progress) {
   fs::create_directories(fs::path(dir_) / "checkpoints");
   const std::string path = checkpoint_path(dir_, sim.step_count);
-  write_file_durable(path, encode_checkpoint(id_, sim, test, progress, writer_.state(), coupling_));
+  write_file_durable(path, encode_checkpoint(id_, sim, test, progress, writer_.state(), coupling_, lattice_));
   latest_ = path;
   auto all = list_checkpoints(dir_);
   for (std::size_t k = 0; k + static_cast<std::size_t>(keep_) < all.size(); ++k) {

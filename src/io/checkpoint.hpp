@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "coupling/coupling.hpp"
+#include "coupling/lattice_flow.hpp"
 #include "io/run_output.hpp"
 #include "sim/runner.hpp"
 
@@ -55,12 +56,14 @@ struct CheckpointState {
   RunWriter::State output;
   bool coupled = false;
   HydroCoupling::State coupling;
+  bool lattice = false;  // a lattice-flow run (section LATT)
+  LatticeFlow::State lattice_state;
 };
 
 // The bytes of a checkpoint of the current state of a run.
 std::string encode_checkpoint(const CaseIdentity& id, const Simulation& sim, const LoadingTest* test,
                               const RunProgress& progress, const RunWriter::State& output,
-                              const HydroCoupling* coupling);
+                              const HydroCoupling* coupling, const LatticeFlow* lattice = nullptr);
 // Decodes and checks the format and checksum; `name` is used in messages.
 // Throws InputError (key "--restart").
 CheckpointState decode_checkpoint(const std::string& bytes, const std::string& name);
@@ -73,12 +76,12 @@ CheckpointState read_checkpoint(const std::string& path, const CaseIdentity& exp
 // Checks that a checkpoint fits the case as built (the same particles,
 // bonds, walls, network, time step and run plan). Throws InputError.
 void check_checkpoint_fits(const CheckpointState& ck, const CaseConfig& c, const Simulation& sim,
-                           const HydroCoupling* coupling);
+                           const HydroCoupling* coupling, const LatticeFlow* lattice = nullptr);
 
 // Overwrites a run built from the case (and its loading test and progress,
 // made from the built state) with the checkpoint.
 void apply_checkpoint(CheckpointState&& ck, Simulation& sim, LoadingTest* test, RunProgress& progress,
-                      HydroCoupling* coupling);
+                      HydroCoupling* coupling, LatticeFlow* lattice = nullptr);
 
 // <run_dir>/checkpoints/step_NNNNNNNN.chk
 std::string checkpoint_path(const std::string& run_dir, std::int64_t step);
@@ -106,6 +109,8 @@ class Checkpointer : public RunCheckpointer {
   void resume(CheckpointState ck);
   bool restore(Simulation& sim, LoadingTest* test, RunProgress& progress) override;
   void save(const Simulation& sim, const LoadingTest* test, const RunProgress& progress) override;
+  // The lattice flow of a lattice-flow run (saved and restored with the rest).
+  void set_lattice(LatticeFlow* lattice) { lattice_ = lattice; }
   // The newest checkpoint written or restarted from (empty: none).
   const std::string& latest() const { return latest_; }
 
@@ -115,6 +120,7 @@ class Checkpointer : public RunCheckpointer {
   CaseIdentity id_;
   const RunWriter& writer_;
   HydroCoupling* coupling_;
+  LatticeFlow* lattice_ = nullptr;
   Log log_;
   bool resuming_ = false;
   CheckpointState pending_;

@@ -171,7 +171,7 @@ void RunWriter::resume(const State& s, std::int64_t step, const std::string& pre
     // A restart into another folder: the outputs up to the checkpoint first.
     fs::copy_file(prev / "series.csv", dir / "series.csv");
     for (std::size_t k = 0; k < s.snapshot_times.size(); ++k)
-      for (const char* kind : {"particles_", "bonds_", "network_"})
+      for (const char* kind : {"particles_", "bonds_", "network_", "lattice_"})
         for (const char* ext : {".vtu", ".vtp"}) {
           fs::path f = prev / "vtk" / (kind + snapshot_name(static_cast<int>(k)) + ext);
           if (fs::exists(f)) fs::copy_file(f, dir / "vtk" / f.filename(), fs::copy_options::overwrite_existing);
@@ -190,6 +190,8 @@ void RunWriter::resume(const State& s, std::int64_t step, const std::string& pre
     particles_pvd_.add(t, "vtk/particles_" + name + ".vtu");
     bonds_pvd_.add(t, "vtk/bonds_" + name + ".vtu");
     if (coupling_) network_pvd_.add(t, "vtk/network_" + name + ".vtp");
+    if (lattice_)
+      lattice_pvd_.add(t, "vtk/lattice_" + name + (lattice_->lattice().dim == Dim::two ? ".vtp" : ".vtu"));
     snapshot_times_.push_back(t);
   }
   heads_first_written_ = s.heads_first_written;

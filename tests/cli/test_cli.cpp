@@ -171,10 +171,16 @@ TEST(Cli, LatticeRunWritesPoresAndCracksThatVtkReads) {
   std::string cmd3 = "/usr/bin/python3 " + kDir + "/read_lattice_vtk.py " + out3.string() + " 2>&1";
   st = std::system(cmd3.c_str());
   EXPECT_TRUE(WIFEXITED(st) && WEXITSTATUS(st) == 0) << cmd3;
-  // A lattice run cannot be restarted yet: a clear error, exit 2.
+  // A lattice run restarts from its checkpoints (tests/restart/test_restart_lattice.cpp);
+  // a checkpoint that is not there is refused, exit 2, and nothing is written.
+  const fs::path rs_out = scratch("lattice_restart");
   Result rs = run("run " + kDir + "/lattice_small.yaml --restart " + out.string() + "/checkpoints/x.chk --out " +
-                  scratch("lattice_restart").string());
+                  rs_out.string());
   EXPECT_EQ(rs.status, 2) << rs.output;
+  EXPECT_NE(rs.output.find("cannot open checkpoint"), std::string::npos) << rs.output;
+  EXPECT_FALSE(fs::exists(rs_out)) << "a refused restart wrote " << rs_out;
+  EXPECT_TRUE(fs::is_directory(out / "checkpoints") && !fs::is_empty(out / "checkpoints"))
+      << "the lattice run wrote no checkpoint";
 }
 
 }  // namespace

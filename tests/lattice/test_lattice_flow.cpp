@@ -9,6 +9,7 @@
 #include <stdexcept>
 #include <fstream>
 #include <string>
+#include <unordered_map>
 
 #include "common/test_files.hpp"
 #include "core/error.hpp"
@@ -247,6 +248,226 @@ lattice_flow:
               "%.5e (%+.4f)\n", sigma, sigma_exact, sigma / sigma_exact - 1, f.well_rate(0), rw, R, q_thiem,
               f.well_rate(0) / q_thiem - 1);
   EXPECT_NEAR(sigma / sigma_exact, 1.0, 0.01);
+}
+
+// The lattice of a hex (2-D) or fcc (3-D) packing with perturbed radii
+// (factors 0.88-1: gaps up to 0.12 d between bonded pairs), bonded, held.
+std::string perturbed_case(int dim, const std::string& flow) {
+  const std::string packing = dim == 2 ? "{packing: hex, nx: 14, ny: 14, radius: 0.5, radius_range: [0.88, 1.0]}"
+                                       : "{packing: fcc, nx: 5, ny: 5, nz: 5, radius: 0.5, radius_range: [0.88, 1.0]}";
+  return "name: perturbed\ndimension: " + std::to_string(dim) + "\nunits: normalised\nparticles: " + packing + R"(
+material: {density: 1, modulus: 1, stiffness_ratio: 2.5, bond: {modulus: 1, criterion: none}}
+damping: 0.7
+time: {end_time: 1}
+fluid: {viscosity: 1, density: 1}
+lattice_flow:
+)" + flow;
+}
+
+// Issue 11, defect 4: a broken bond's pipe opens by the gap its pair gained
+// since the flow started (the bonds were made before), as a never-bonded
+// pair's does, not by the gap the bond was made across. Breaking every bond
+// of a perturbed-radius packing without moving a particle leaves every
+// pipe at e_res exactly (max(0, g - g0) of the same positions is 0, no
+// round-off); a uniform stretch by (1 + eps) about the centre then opens
+// each pair by eps |x_a - x_b| (g0 >= 0 here, so g - g0 = eps d), to the
+// round-off of the gaps (|x| ~ 10: 1e-15 x 10; 1e-13 asserted).
+TEST(LatticeFlow, BrokenBondOpensByTheGapGainedNotByItsInitialGap) {
+  const double e_res = 1e-3, eps = 0.01;
+  for (int dim : {2, 3}) {
+    SCOPED_TRACE(dim);
+    auto b = load_text("broken" + std::to_string(dim), perturbed_case(dim, R"(
+  residual_aperture: 0.001
+  sides: drained
+  fluid_forces: false
+)"));
+    Simulation& sim = b->sim;
+    LatticeFlow& f = *b->lattice;
+    Particles& p = sim.particles;
+    const auto edges = f.lattice().edges;
+    std::vector<double> d0(edges.size()), g0(edges.size());
+    std::unordered_map<std::int64_t, std::size_t> at;
+    for (std::size_t i = 0; i < p.size(); ++i) at[p.id[i]] = i;
+    for (std::size_t e = 0; e < edges.size(); ++e) {
+      d0[e] = norm(p.x[at[edges[e].a]] - p.x[at[edges[e].b]]);
+      g0[e] = f.edge_gap(e);
+    }
+    for (auto& st : sim.bonds.status) st = BondStatus::broken_tension;
+    sim.time += 1;
+    f.before_forces(sim);
+    int broken = 0, wide = 0;
+    for (std::size_t e = 0; e < edges.size(); ++e) {
+      if (f.edge_kind(e) != 2) continue;
+      ++broken;
+      wide += g0[e] > 0.05;
+      ASSERT_GE(g0[e], 0.0);
+      EXPECT_EQ(f.edge_aperture(e), e_res) << "edge " << e << ", initial gap " << g0[e];
+    }
+    EXPECT_GT(broken, 400);  // 2-D ~530, 3-D 521
+    EXPECT_GT(wide, broken / 10) << "too few wide gaps for the test to bite";
+    Vec3 c{};
+    for (const Vec3& x : p.x) c += x;
+    c = c * (1.0 / static_cast<double>(p.size()));
+    for (Vec3& x : p.x) x = c + (x - c) * (1 + eps);
+    sim.time += 1;
+    f.before_forces(sim);
+    for (std::size_t e = 0; e < edges.size(); ++e) {
+      if (f.edge_kind(e) != 2) continue;
+      EXPECT_NEAR(f.edge_aperture(e), e_res + eps * d0[e], 1e-13) << "edge " << e;
+    }
+  }
+}
+
+// Issue 11, defect 5: drained sides' fluid acts on the hull particles'
+// outer boundary. One pressure P in every pore and at the sides (a pressure
+// well and the sides at P, all pipes open: the steady solve gives P at every
+// node to round-off) gives no net force on any particle, the hull's
+// included: the interior chords and the outer segments close a polygon
+// (3-D: the flat sectors of the faces cancel pairwise), so the sum is zero
+// to round-off of forces of size P r ~ 1 (1e-12 asserted; the hull
+// particles had |f| ~ P r before). Then the closed form of the outer load
+// alone: with an impermeable matrix (e_res = 0, every pore dry) a disc in
+// the middle of the straight bottom row of the 2-D plate has its two hull
+// edges on one line, its outer arc is a half circle, and its force is
+// (P - p_init) x its diameter, straight up.
+TEST(LatticeFlow, UniformPressureWithDrainedSidesPushesNoParticle) {
+  const double P = 2.0;
+  for (int dim : {2, 3}) {
+    SCOPED_TRACE(dim);
+    const std::string well = dim == 2 ? "[7.1, 6.2]" : "[2.6, 2.4, 2.3]";
+    auto b = load_text("uniform" + std::to_string(dim), perturbed_case(dim, R"(
+  residual_aperture: 0.01
+  sides: drained
+  side_pressure: 2
+  initial_pressure: 0
+  wells: [{position: )" + well + R"(, pressure: 2}]
+)"));
+    const LatticeFlow& f = *b->lattice;
+    ASSERT_EQ(f.wet_pores(), f.lattice().pores.size());
+    for (double pk : f.pressure()) ASSERT_NEAR(pk, P, 1e-13);
+    double worst = 0;
+    for (const Vec3& F : b->sim.particles.f_ext) worst = std::max(worst, norm(F));
+    std::printf("dim %d: largest net force of a uniform pressure %.3e (P r = %.3e)\n", dim, worst, P * 0.5);
+    EXPECT_LT(worst, 1e-12 * P * 0.5);
+  }
+  auto dry = load_text("outer", perturbed_case(2, "  residual_aperture: 0\n  sides: drained\n  side_pressure: 2\n"));
+  const Particles& p = dry->sim.particles;
+  ASSERT_EQ(dry->lattice->wet_pores(), 0u);
+  double ymin = 1e300, xmin = 1e300, xmax = -1e300;
+  for (const Vec3& x : p.x) ymin = std::min(ymin, x.y);
+  for (const Vec3& x : p.x) {
+    if (x.y != ymin) continue;
+    xmin = std::min(xmin, x.x);
+    xmax = std::max(xmax, x.x);
+  }
+  int checked = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (p.x[i].y != ymin || p.x[i].x == xmin || p.x[i].x == xmax) continue;
+    EXPECT_NEAR(p.f_ext[i].x, 0.0, 1e-13) << i;
+    EXPECT_NEAR(p.f_ext[i].y, P * 2 * p.radius[i], 1e-13) << i;
+    ++checked;
+  }
+  EXPECT_GE(checked, 10);
+}
+
+// Issue 11, defect 6: fluid trapped in a pocket keeps its mass. Transient,
+// impermeable matrix (e_res = 0): a pressure well W (P = 1) and the pore Q
+// across one of its edges, whose bond is broken; the particles are moved by
+// hand and the flow stepped (dt = 1). Q fills through the opened pipe, the
+// pipe is closed again (the pair back where it was: g = g0, aperture 0),
+// then Q is squeezed (its third corner c moved in). With the fluid linear,
+// rho = rho_0 (1 + c_f (p - p_init)), the mass V (1 + c_f (p - p_init))
+// stays what it was, to round-off (1e-12 relative asserted: a step is one
+// division of numbers of size 1, c_f V ~ 4e-4); the pressure rises as
+// the volume falls; and Q pushes its walls: the force on c (whose other
+// pores are dry) is (p - p_init) x the chord of its arc in Q,
+// 2 r sin(theta / 2), along the bisector into c. Reopening the pipe, Q
+// rejoins with its state: one backward-Euler step of the single unknown,
+//   c_f V1 (p1 - p0) + (1 + c_f p0) (V1 - V0) = dt C (P - p1),
+// C = e^3 W / (12 mu L) of the reopened pipe.
+TEST(LatticeFlow, TrappedPocketKeepsItsMassAndPushesItsWalls) {
+  const double cf = 0.01, P = 1.0, mu = 1e-3;
+  std::string text = lattice_case(R"(
+  residual_aperture: 0
+  compressibility: 0.01
+  wells: [{position: [10, 9], pressure: 1}]
+)");
+  text.replace(text.find("viscosity: 1,"), 13, "viscosity: 1.0e-3,");
+  auto b = load_text("pocket", text);
+  Simulation& sim = b->sim;
+  LatticeFlow& f = *b->lattice;
+  Particles& p = sim.particles;
+  const PoreLattice& lat = f.lattice();
+  std::unordered_map<std::int64_t, std::size_t> at;
+  for (std::size_t i = 0; i < p.size(); ++i) at[p.id[i]] = i;
+  ASSERT_EQ(f.well_pores(0), 1u);
+  std::size_t kw = 0;
+  while (f.node_of_pore(kw) != f.well_node(0)) ++kw;
+  const auto& qw = lat.pores[kw].particle;
+  // The edge (qw[0], qw[1]) and the pore Q across it.
+  const std::int64_t ia = std::min(qw[0], qw[1]), ib = std::max(qw[0], qw[1]);
+  std::size_t e = 0;
+  while (lat.edges[e].a != ia || lat.edges[e].b != ib) ++e;
+  const std::size_t kq = static_cast<std::size_t>(lat.edges[e].left == static_cast<int>(kw) ? lat.edges[e].right
+                                                                                              : lat.edges[e].left);
+  const auto nq = static_cast<std::size_t>(f.node_of_pore(kq));
+  std::int64_t ic = -1;
+  for (int v = 0; v < 3; ++v)
+    if (lat.pores[kq].particle[static_cast<std::size_t>(v)] != ia && lat.pores[kq].particle[static_cast<std::size_t>(v)] != ib)
+      ic = lat.pores[kq].particle[static_cast<std::size_t>(v)];
+  for (std::size_t k = 0; k < sim.bonds.size(); ++k)
+    if (pair_key(p.id[sim.bonds.i[k]], p.id[sim.bonds.j[k]]) == pair_key(ia, ib))
+      sim.bonds.status[k] = BondStatus::broken_tension;
+  const std::size_t a = at[ia], bb = at[ib], c = at[ic];
+  const Vec3 xb0 = p.x[bb], away = (p.x[bb] - p.x[a]) / norm(p.x[bb] - p.x[a]);
+  auto flow_step = [&] {
+    sim.time += 1;
+    f.before_forces(sim);
+  };
+  auto mass = [&] { return f.pore_volume(kq) * (1 + cf * f.pressure()[nq]); };
+
+  p.x[bb] = xb0 + away * 0.05;  // open W-Q
+  for (int s = 0; s < 20; ++s) flow_step();
+  ASSERT_GT(f.edge_aperture(e), 0.04);
+  ASSERT_GT(f.pressure()[nq], 0.5 * P);
+  p.x[bb] = xb0;  // close it
+  flow_step();
+  ASSERT_EQ(f.edge_aperture(e), 0.0);
+  ASSERT_TRUE(f.wet(nq)) << "the trapped pocket dropped out";
+  const double m0 = mass(), v0 = f.pore_volume(kq), p_closed = f.pressure()[nq];
+  const Vec3 centroid = (p.x[a] + p.x[bb] + p.x[c]) * (1.0 / 3.0);
+  for (int s = 0; s < 10; ++s) {  // squeeze Q
+    p.x[c] = p.x[c] + (centroid - p.x[c]) * 0.002;
+    flow_step();
+    EXPECT_NEAR(mass(), m0, 1e-12 * m0) << "step " << s;
+  }
+  EXPECT_LT(f.pore_volume(kq), 0.97 * v0);
+  EXPECT_GT(f.pressure()[nq], p_closed + 1.0);  // dV / V > 3 %, c_f = 1 %
+  {
+    const Vec3 u1 = (p.x[a] - p.x[c]) / norm(p.x[a] - p.x[c]), u2 = (p.x[bb] - p.x[c]) / norm(p.x[bb] - p.x[c]);
+    const double theta = std::acos(dot(u1, u2));
+    const Vec3 bis = (u1 + u2) / norm(u1 + u2);
+    const Vec3 want = bis * (-f.pressure()[nq] * 2 * p.radius[c] * std::sin(theta / 2));
+    EXPECT_NEAR(p.f_ext[c].x, want.x, 1e-12 * norm(want));
+    EXPECT_NEAR(p.f_ext[c].y, want.y, 1e-12 * norm(want));
+    EXPECT_GT(norm(want), 0.5);
+  }
+  // Reopen: the pocket rejoins at its own pressure.
+  const double pq = f.pressure()[nq], vq = f.pore_volume(kq);
+  p.x[bb] = xb0 + away * 0.05;
+  flow_step();
+  const double v1 = f.pore_volume(kq);
+  double C = 0;
+  const auto& net = f.network();
+  for (std::size_t sg = 0; sg < net.segments.size(); ++sg)
+    if (static_cast<std::size_t>(f.throat_of_segment(sg)) == e) {
+      ASSERT_TRUE((net.segments[sg].a == 0 && static_cast<std::size_t>(net.segments[sg].b) == nq) ||
+                  (net.segments[sg].b == 0 && static_cast<std::size_t>(net.segments[sg].a) == nq));
+      C = CubicLaw{mu, sim.walls.thickness}.conductance(net.segments[sg].aperture, net.segments[sg].length);
+    }
+  ASSERT_GT(C, 0);
+  const double p1 = (cf * v1 * pq - (1 + cf * pq) * (v1 - vq) + C * P) / (cf * v1 + C);
+  EXPECT_NEAR(f.pressure()[nq], p1, 1e-12 * std::abs(p1));
 }
 
 TEST(LatticeFlow, BadInputNamesTheKey) {

@@ -125,6 +125,19 @@ TEST(PoreLattice, UniformPressureGivesNoNetForceAndOrderIsCanonical) {
       EXPECT_LT(norm(f[i]), 1e-13) << "disc " << i;
     }
   EXPECT_GT(interior, 40);
+  // The same pressure outside the hull (a drained side's fluid) on the hull
+  // discs' outer arcs closes their polygons too: no net force on any disc.
+  for (const auto& e : lat.edges) {
+    if (e.right >= 0) continue;
+    const auto& q = lat.pores[static_cast<std::size_t>(e.left)].particle;
+    std::int64_t in = q[0] != e.a && q[0] != e.b ? q[0] : q[1] != e.a && q[1] != e.b ? q[1] : q[2];
+    const auto a = static_cast<std::size_t>(e.a), b = static_cast<std::size_t>(e.b);
+    const auto g = hull_edge_pressure_forces(p.x[a], p.radius[a], p.x[b], p.radius[b],
+                                             p.x[static_cast<std::size_t>(in)], 2.0);
+    f[a] += g[0];
+    f[b] += g[1];
+  }
+  for (std::size_t i = 0; i < p.size(); ++i) EXPECT_LT(norm(f[i]), 1e-13) << "disc " << i << (hull[i] ? " (hull)" : "");
 
   // Reverse the memory order (ids kept): the same lattice, in ids.
   Particles r;
@@ -216,6 +229,24 @@ TEST(PoreLattice3D, FccBlockTriangulation) {
       EXPECT_LT(norm(f[i]), 1e-13) << "sphere " << i;
     }
   EXPECT_GT(interior, 20);
+  // Outside the hull at the same pressure: no net force on any sphere.
+  for (const auto& t : lat.throats) {
+    if (t.right >= 0) continue;
+    const auto& e0 = lat.edges[static_cast<std::size_t>(t.pair[0])];
+    const std::array<std::int64_t, 3> ids{e0.a, e0.b, lat.edges[static_cast<std::size_t>(t.pair[1])].b};
+    std::int64_t in = -1;
+    for (std::int64_t v : lat.pores[static_cast<std::size_t>(t.left)].particle)
+      if (v != ids[0] && v != ids[1] && v != ids[2]) in = v;
+    std::array<Vec3, 3> x;
+    std::array<double, 3> rr;
+    for (std::size_t k = 0; k < 3; ++k) {
+      x[k] = p.x[static_cast<std::size_t>(ids[k])];
+      rr[k] = p.radius[static_cast<std::size_t>(ids[k])];
+    }
+    const auto g = hull_facet_pressure_forces(x, rr, p.x[static_cast<std::size_t>(in)], 1.0);
+    for (std::size_t k = 0; k < 3; ++k) f[static_cast<std::size_t>(ids[k])] += g[k];
+  }
+  for (std::size_t i = 0; i < p.size(); ++i) EXPECT_LT(norm(f[i]), 1e-13) << "sphere " << i << (hull[i] ? " (hull)" : "");
   Particles r;
   r.dim = Dim::three;
   for (std::size_t k = p.size(); k-- > 0;) r.add(p.id[k], p.x[k], p.radius[k], 1.0, 1.0, 0.5);
