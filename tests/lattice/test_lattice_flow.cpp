@@ -377,8 +377,9 @@ TEST(LatticeFlow, UniformPressureWithDrainedSidesPushesNoParticle) {
 // pipe is closed again (the pair back where it was: g = g0, aperture 0),
 // then Q is squeezed (its third corner c moved in). With the fluid linear,
 // rho = rho_0 (1 + c_f (p - p_init)), the mass V (1 + c_f (p - p_init))
-// stays what it was, to round-off (1e-12 relative asserted: a step is one
-// division of numbers of size 1, c_f V ~ 4e-4); the pressure rises as
+// stays what it was, to round-off (a step is a few operations on numbers
+// of one size: ~1e-16 per step, 11 steps; 1e-13 relative asserted, the
+// issue asks 1e-12; measured 2e-16); the pressure rises as
 // the volume falls; and Q pushes its walls: the force on c (whose other
 // pores are dry) is (p - p_init) x the chord of its arc in Q,
 // 2 r sin(theta / 2), along the bisector into c. Reopening the pipe, Q
@@ -426,9 +427,9 @@ TEST(LatticeFlow, TrappedPocketKeepsItsMassAndPushesItsWalls) {
   };
   auto mass = [&] { return f.pore_volume(kq) * (1 + cf * f.pressure()[nq]); };
 
-  p.x[bb] = xb0 + away * 0.05;  // open W-Q
+  p.x[bb] = xb0 + away * 0.01;  // open W-Q
   for (int s = 0; s < 20; ++s) flow_step();
-  ASSERT_GT(f.edge_aperture(e), 0.04);
+  ASSERT_GT(f.edge_aperture(e), 0.009);
   ASSERT_GT(f.pressure()[nq], 0.5 * P);
   p.x[bb] = xb0;  // close it
   flow_step();
@@ -436,11 +437,15 @@ TEST(LatticeFlow, TrappedPocketKeepsItsMassAndPushesItsWalls) {
   ASSERT_TRUE(f.wet(nq)) << "the trapped pocket dropped out";
   const double m0 = mass(), v0 = f.pore_volume(kq), p_closed = f.pressure()[nq];
   const Vec3 centroid = (p.x[a] + p.x[bb] + p.x[c]) * (1.0 / 3.0);
+  double drift = 0;
   for (int s = 0; s < 10; ++s) {  // squeeze Q
     p.x[c] = p.x[c] + (centroid - p.x[c]) * 0.002;
     flow_step();
-    EXPECT_NEAR(mass(), m0, 1e-12 * m0) << "step " << s;
+    EXPECT_NEAR(mass(), m0, 1e-13 * m0) << "step " << s;
+    drift = std::max(drift, std::abs(mass() / m0 - 1));
   }
+  std::printf("pocket: p %.6f when closed, %.6f squeezed (V %.4f -> %.4f); largest mass drift %.2e\n", p_closed,
+              f.pressure()[nq], v0, f.pore_volume(kq), drift);
   EXPECT_LT(f.pore_volume(kq), 0.97 * v0);
   EXPECT_GT(f.pressure()[nq], p_closed + 1.0);  // dV / V > 3 %, c_f = 1 %
   {
@@ -451,10 +456,11 @@ TEST(LatticeFlow, TrappedPocketKeepsItsMassAndPushesItsWalls) {
     EXPECT_NEAR(p.f_ext[c].x, want.x, 1e-12 * norm(want));
     EXPECT_NEAR(p.f_ext[c].y, want.y, 1e-12 * norm(want));
     EXPECT_GT(norm(want), 0.5);
+    std::printf("pocket: force on its wall disc %.6e (closed form %.6e)\n", norm(p.f_ext[c]), norm(want));
   }
   // Reopen: the pocket rejoins at its own pressure.
   const double pq = f.pressure()[nq], vq = f.pore_volume(kq);
-  p.x[bb] = xb0 + away * 0.05;
+  p.x[bb] = xb0 + away * 0.01;
   flow_step();
   const double v1 = f.pore_volume(kq);
   double C = 0;
@@ -468,6 +474,7 @@ TEST(LatticeFlow, TrappedPocketKeepsItsMassAndPushesItsWalls) {
   ASSERT_GT(C, 0);
   const double p1 = (cf * v1 * pq - (1 + cf * pq) * (v1 - vq) + C * P) / (cf * v1 + C);
   EXPECT_NEAR(f.pressure()[nq], p1, 1e-12 * std::abs(p1));
+  std::printf("pocket: rejoins from p %.6f to %.6f (closed form %.6f)\n", pq, f.pressure()[nq], p1);
 }
 
 TEST(LatticeFlow, BadInputNamesTheKey) {
