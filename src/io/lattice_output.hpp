@@ -4,7 +4,8 @@
 //   polys  the pores (triangles): pressure, wet (1: reached by the fluid, the
 //          fluid front is its boundary), pore volume, network node
 //   lines  the pipes across broken bonds and natural fractures (the cracks):
-//          aperture (max(gap, 0) + the base aperture), gap, kind
+//          aperture (the pipe law's: the base aperture + the gap gained,
+//          coupling/lattice_flow.hpp), gap, kind
 //          (2 broken bond, 3 natural fracture), broken (1 for new cracks)
 // Cell arrays list the lines first, then the polys (VTK's order). In 3-D the
 // same as an UnstructuredGrid (.vtu): lines, then the tetrahedra.
