@@ -19,6 +19,7 @@
 #include "io/checkpoint.hpp"
 #include "io/coupled_case.hpp"
 #include "io/flow_case.hpp"
+#include "io/run_folder.hpp"
 #include "io/run_output.hpp"
 #include "sim/setup.hpp"
 
@@ -103,15 +104,18 @@ int cmd_run(const std::string& path, std::string out, bool force, bool quiet, co
   if (!restart.empty() && built->lattice)
     throw InputError("lattice_flow", SourceMark{path, 0, 0},
                      "a lattice-flow run cannot be restarted yet (its checkpoints do not hold the pore pressures)");
+  // The run folder stays locked (io/run_folder.hpp) until this returns or
+  // the process dies.
+  RunFolder folder;
   if (!restart.empty()) {
     ck = read_checkpoint(restart, id);
     check_checkpoint_fits(*ck, c, sim, coupling);
     previous_dir = checkpoint_run_dir(restart);
     if (out.empty()) out = previous_dir;
-    std::filesystem::create_directories(std::filesystem::path(out) / "vtk");
+    folder = RunFolder::resume(out);
   } else {
     if (out.empty()) out = "runs/" + std::filesystem::path(path).stem().string();
-    prepare_output_dir(out, force);
+    folder = RunFolder::create(out, force);
   }
   Console con(quiet);
   con.open_log(out + "/hfdem.log", ck.has_value());
@@ -190,7 +194,7 @@ int main(int argc, char** argv) {
   auto* run = app.add_subcommand("run", "run a case and write its results under --out");
   run->add_option("case", case_path, "case file (YAML)")->required();
   run->add_option("--out", out_dir, "output folder (default: runs/<case name>)");
-  run->add_flag("--force", force, "overwrite an existing output folder");
+  run->add_flag("--force", force, "replace an existing run folder of hfdem's (nothing else; see README)");
   run->add_flag("--quiet", quiet, "print only warnings and errors");
   run->add_option("--threads", threads, "threads for the parallel loops")->check(CLI::NonNegativeNumber);
   std::string restart;
@@ -204,7 +208,7 @@ int main(int argc, char** argv) {
   auto* flow = app.add_subcommand("flow", "steady or transient flow in a fracture network alone (no particles)");
   flow->add_option("case", case_path, "case file (YAML)")->required();
   flow->add_option("--out", out_dir, "output folder (default: runs/<case name>)");
-  flow->add_flag("--force", force, "overwrite an existing output folder");
+  flow->add_flag("--force", force, "replace an existing run folder of hfdem's (nothing else; see README)");
 
   auto* plot = app.add_subcommand("plot", "render the figures of a run folder as PNG");
   plot->add_option("dir", plot_dir, "run output folder")->required();
@@ -239,7 +243,8 @@ int main(int argc, char** argv) {
     if (*check) return cmd_check(case_path);
     if (*flow) {
       if (out_dir.empty()) out_dir = "runs/" + std::filesystem::path(case_path).stem().string();
-      return run_flow_command(case_path, out_dir, force);
+      RunFolder folder;  // made after the case's checks, locked while the flow runs
+      return run_flow_command(case_path, out_dir, [&] { folder = RunFolder::create(out_dir, force); });
     }
     if (*plot) return cmd_plot(plot_dir);
     if (*bench) return bench_dem_main(nx, ny, nz, threads > 0 ? threads : 1, steps);

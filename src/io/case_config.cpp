@@ -199,7 +199,7 @@ void parse_time(const CaseNode& n, CaseConfig& c) {
   t.energy_check = n.boolean_or("energy_check", true);
   t.steps = n.integer_or("steps", 0);
   t.end_time = n.number_or("end_time", 0.0, dim::time);
-  if (t.steps < 0) n.fail_key("steps", "must be zero or positive");
+  if (t.steps < 0) n.fail_key("steps", "must be zero or positive, got " + std::to_string(t.steps));
   n.require_nonnegative("end_time", t.end_time);
 }
 
@@ -221,10 +221,10 @@ CaseConfig parse_case(CaseDocument& doc) {
   CaseNode root = doc.root();
   c.name = root.string_or("name", "case");
   long long seed = root.integer_or("seed", 1);
-  if (seed < 0) root.fail_key("seed", "must be a non-negative integer");
+  if (seed < 0) root.fail_key("seed", "must be a non-negative integer, got " + std::to_string(seed));
   c.seed = static_cast<std::uint64_t>(seed);
   long long d = root.integer_or("dimension", 2);
-  if (d != 2 && d != 3) root.fail_key("dimension", "must be 2 or 3");
+  if (d != 2 && d != 3) root.fail_key("dimension", "must be 2 or 3, got " + std::to_string(d));
   c.dim = d == 2 ? Dim::two : Dim::three;
   UnitSystem u = parse_units(root);
   doc.set_units(u);

@@ -2,11 +2,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <fstream>
 #include <functional>
 #include <map>
 #include <set>
 #include <utility>
+#include <vector>
 #include <sstream>
 
 namespace hfdem {
@@ -29,8 +31,8 @@ SourceMark mark_of(const std::string& file, const YAML::Node& n) {
 std::string key_text(const std::string& file, const YAML::Node& key, const std::string& map_path) {
   if (!key.IsScalar())
     throw InputError(map_path, mark_of(file, key),
-                     key.IsNull() ? "a key is empty (~ or null); expected a key name"
-                                  : "a key is a list or a mapping; expected a key name");
+                     std::string(key.IsNull() ? "a key is empty (~ or null)" : "a key is a list or a mapping") +
+                         (map_path.empty() ? " in the top-level mapping" : "") + "; expected a key name");
   return key.Scalar();
 }
 
@@ -66,15 +68,20 @@ void reject_duplicate_keys(const std::string& file, const YAML::Node& n, const s
 std::shared_ptr<CaseDocument::State> parse(const std::string& text, const std::string& name) {
   auto s = std::make_shared<CaseDocument::State>();
   s->file = name;
-  if (text.find('\0') != std::string::npos)
-    throw InputError("", {name, 0, 0}, "the file holds binary data (a NUL byte); expected a YAML case file");
+  if (const auto nul = text.find('\0'); nul != std::string::npos) {
+    const auto line_start = text.rfind('\n', nul);  // npos on the first line
+    const int line = 1 + static_cast<int>(std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(nul), '\n'));
+    const int column = static_cast<int>(line_start == std::string::npos ? nul + 1 : nul - line_start);
+    throw InputError("", {name, line, column}, "the file holds binary data (a NUL byte); expected a YAML case file");
+  }
   try {
     s->doc = YAML::Load(text);
   } catch (const YAML::Exception& e) {
     throw InputError("", {name, e.mark.line + 1, e.mark.column + 1}, "not valid YAML: " + e.msg);
   }
   if (!s->doc.IsDefined() || s->doc.IsNull())
-    throw InputError("", {name, 0, 0}, "the case file is empty; expected a YAML mapping of case keys");
+    throw InputError("", {name, 1, 1}, "the case file is empty (no keys, only blanks or comments); expected a YAML "
+                                       "mapping of case keys");
   if (!s->doc.IsMap())
     throw InputError("", mark_of(name, s->doc), "expected a YAML mapping of case keys at the top level");
   std::set<std::pair<int, int>> done;
@@ -152,13 +159,29 @@ SourceMark CaseDocument::locate(const std::string& key_path) const {
   while (true) {
     std::size_t dot = key_path.find('.', start);
     std::string key = key_path.substr(start, dot == std::string::npos ? std::string::npos : dot - start);
+    // "wells[0]": the key, then list items by index.
+    std::vector<std::size_t> items;
+    for (std::size_t b; (b = key.rfind('[')) != std::string::npos && key.back() == ']';) {
+      items.insert(items.begin(), std::strtoul(key.c_str() + b + 1, nullptr, 10));
+      key.erase(b);
+    }
     if (!cur.IsMap()) break;
     const YAML::Node& cc = cur;
     YAML::Node next = cc[key];
     if (!next.IsDefined()) break;
     cur.reset(next);
     found = true;
-    if (dot == std::string::npos) break;
+    bool complete = true;
+    for (std::size_t i : items) {
+      const YAML::Node& seq = cur;
+      if (!seq.IsSequence() || i >= seq.size()) {
+        complete = false;
+        break;
+      }
+      YAML::Node item = seq[i];
+      cur.reset(item);
+    }
+    if (!complete || dot == std::string::npos) break;
     start = dot + 1;
   }
   return found ? mark_of(state_->file, cur) : SourceMark{state_->file, 0, 0};
@@ -325,7 +348,7 @@ std::vector<double> CaseNode::numbers(const std::string& key, Dimension d) const
 Vec3 CaseNode::vec3_or(const std::string& key, Vec3 fallback, Dimension d) const {
   if (!has(key)) return fallback;
   auto v = numbers(key, d);
-  if (v.size() != 2 && v.size() != 3) fail_key(key, "expected 2 or 3 numbers");
+  if (v.size() != 2 && v.size() != 3) fail_key(key, "expected 2 or 3 numbers, got " + std::to_string(v.size()));
   return {v[0], v[1], v.size() == 3 ? v[2] : 0.0};
 }
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <functional>
 #include <optional>
@@ -56,7 +57,13 @@ void build_lattice(BuiltCase& b, const CaseDocument& doc, bool has_fractures) {
   try {
     b.lattice->start(b.sim);
   } catch (const std::invalid_argument& e) {
-    throw InputError("lattice_flow", doc.locate("lattice_flow"), e.what());
+    // "well K ..." is about that well's position: name its key.
+    std::string key = "lattice_flow";
+    unsigned k = 0;
+    if (std::sscanf(e.what(), "well %u ", &k) == 1) key += ".wells[" + std::to_string(k) + "].position";
+    SourceMark m = doc.locate(key);
+    if (m.line == 0) m = doc.locate(key = "lattice_flow");
+    throw InputError(key, m, e.what());
   }
   b.sim.hook = b.lattice.get();
 }

@@ -701,24 +701,31 @@ int run_transient_flow(const FlowCaseConfig& cfg, FlowProblem& problem, const st
   return stats.converged ? 0 : 1;
 }
 
-int run_flow_command(const std::string& case_path, const std::string& out_dir, bool force) {
+int run_flow_command(const std::string& case_path, const std::string& out_dir,
+                     const std::function<void()>& make_out_dir) {
   const FlowCaseConfig cfg = load_flow_case(case_path);
-  if (std::filesystem::exists(out_dir) && !force)
-    throw InputError("", {out_dir, 0, 0}, "the output directory exists; pass --force to write into it");
   if (cfg.transient) {
     FlowProblem problem = setup_flow_problem(cfg);  // every input check, before anything is written
-    std::filesystem::create_directories(out_dir);
+    make_out_dir();
     return run_transient_flow(cfg, problem, out_dir, std::cout);
   }
   const FlowProblem problem = setup_flow_problem(cfg);
+  make_out_dir();
   auto solver = make_flow_solver(cfg.flow.solver, cfg.flow.cg);
   FlowSolution sol;
   solve_steady_flow(problem.network, problem.boundary, CubicLaw{cfg.fluid.viscosity, cfg.domain.thickness},
                     cfg.fluid, *solver, sol);
-  std::filesystem::create_directories(out_dir);
   write_flow_outputs(out_dir, cfg, problem, sol);
   print_flow_report(std::cout, cfg, problem, sol, out_dir);
   return sol.report.converged ? 0 : 1;
+}
+
+int run_flow_command(const std::string& case_path, const std::string& out_dir, bool force) {
+  return run_flow_command(case_path, out_dir, [&] {
+    if (std::filesystem::exists(out_dir) && !force)
+      throw InputError("--out", {}, "the output directory '" + out_dir + "' exists; pass --force to write into it");
+    std::filesystem::create_directories(out_dir);
+  });
 }
 
 }  // namespace hfdem

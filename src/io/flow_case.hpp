@@ -6,6 +6,7 @@
 #include <iosfwd>
 #include <limits>
 #include <optional>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -133,7 +134,13 @@ FlowProblem setup_flow_problem(const FlowCaseConfig& config);
 // print a mass-balance report. A case with a `transient:` section runs the
 // transient solve to its end time instead and also writes well_history.csv.
 // Returns 0, or 1 when the solver did not converge. Throws InputError for bad
-// input or an existing out_dir without force.
+// input. `make_out_dir` is called once every input check has passed, before
+// anything is written: it makes out_dir (the app: io/run_folder.hpp, which
+// refuses an existing folder unless --force may replace it).
+int run_flow_command(const std::string& case_path, const std::string& out_dir,
+                     const std::function<void()>& make_out_dir);
+// The same, making out_dir with create_directories; an existing out_dir is
+// an InputError unless `force` (then written into, nothing removed).
 int run_flow_command(const std::string& case_path, const std::string& out_dir, bool force);
 
 // The transient run of a parsed case (config.transient set) into out_dir

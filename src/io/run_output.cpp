@@ -10,8 +10,12 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <stdexcept>
+#ifdef _OPENMP
+#include <omp.h>
+#endif
 
 #include "core/error.hpp"
+#include "core/parallel.hpp"
 #include "coupling/coupling.hpp"
 #include "io/lattice_output.hpp"
 #include "io/flow_output.hpp"
@@ -33,14 +37,6 @@ std::string unit_label(const Dimension& d, const std::string& system) {
   for (const auto& k : known)
     if (k.d == d) return system == "SI" ? k.si : k.norm;
   return system == "SI" ? d.str() : "normalised " + d.str();
-}
-
-void prepare_output_dir(const std::string& dir, bool force) {
-  if (fs::exists(dir)) {
-    if (!force) throw InputError("--out", {}, "output folder '" + dir + "' exists; pass --force to overwrite it");
-    fs::remove_all(dir);
-  }
-  fs::create_directories(fs::path(dir) / "vtk");
 }
 
 RunWriter::RunWriter(std::string dir, const CaseConfig& c, const HydroCoupling* coupling, const LatticeFlow* lattice)
@@ -283,6 +279,16 @@ void RunWriter::finish(const Simulation& sim, const RunSummary& s, const SetupRe
   j["dt"] = setup.dt;
   j["dt_critical"] = setup.dt_crit;
   j["wall_seconds"] = s.wall_seconds;
+  // The threads the parallel loops may use (loops over fewer than
+  // kParallelMin items run on one), and whether this build has OpenMP.
+#ifdef _OPENMP
+  j["openmp"] = true;
+  j["threads"] = omp_get_max_threads();
+#else
+  j["openmp"] = false;
+  j["threads"] = 1;
+#endif
+  j["parallel_min_items"] = kParallelMin;
   {
     nlohmann::json share;
     const double tot = sim.timers.total();

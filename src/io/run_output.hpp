@@ -10,6 +10,7 @@
 //                     the fluid front) and cracks (apertures); io/lattice_output.hpp
 //   case.resolved.yaml the case with every default filled in
 //   hfdem.log         what was printed
+//   .hfdem-run        the marker of a folder hfdem made (io/run_folder.hpp)
 #include <cstdint>
 #include <fstream>
 #include <memory>
@@ -24,8 +25,7 @@ namespace hfdem {
 // Unit label of a dimension in a unit system ("Pa", or "E" in normalised units).
 std::string unit_label(const Dimension& d, const std::string& system);
 
-// Creates the output folder. Throws InputError when it exists and !force.
-void prepare_output_dir(const std::string& dir, bool force);
+// The output folder itself (made, marked, locked, replaced by --force): io/run_folder.hpp.
 
 class HydroCoupling;
 class LatticeFlow;
