@@ -251,6 +251,49 @@ std::uint64_t fnv1a64(const void* data, std::size_t n, std::uint64_t h) {
   return h;
 }
 
+namespace {
+// The key under which the identity lists the files the case names.
+const char* const kFileContents = "(file contents)";
+
+bool names_a_file(const std::string& key) {
+  return key == "file" || (key.size() > 5 && key.compare(key.size() - 5, 5, "_file") == 0);
+}
+
+// Every scalar under a key `file` or `*_file` (a fracture set's CSV, ...):
+// its key path and the file it names (relative to the case file's folder,
+// as the readers resolve it).
+void files_named(const YAML::Node& n, const std::string& path, const fs::path& base,
+                 std::vector<std::pair<std::string, fs::path>>& out) {
+  if (n.IsMap()) {
+    for (auto it = n.begin(); it != n.end(); ++it) {
+      if (!it->first.IsScalar()) continue;
+      const std::string key = it->first.Scalar();
+      const std::string sub = path.empty() ? key : path + "." + key;
+      if (names_a_file(key) && it->second.IsScalar()) {
+        fs::path f = it->second.Scalar();
+        out.emplace_back(sub, f.is_relative() ? base / f : f);
+      } else {
+        files_named(it->second, sub, base, out);
+      }
+    }
+  } else if (n.IsSequence()) {
+    for (std::size_t k = 0; k < n.size(); ++k) files_named(n[k], path + "[" + std::to_string(k) + "]", base, out);
+  }
+}
+
+std::string content_hash(const fs::path& f) {
+  std::ifstream in(f, std::ios::binary);
+  if (!in) return "unreadable";
+  std::stringstream s;
+  s << in.rdbuf();
+  const std::string bytes = s.str();
+  char hex[64];
+  std::snprintf(hex, sizeof hex, "fnv1a64 %016llx, %zu bytes",
+                static_cast<unsigned long long>(fnv1a64(bytes.data(), bytes.size())), bytes.size());
+  return hex;
+}
+}  // namespace
+
 CaseIdentity case_identity(const std::string& case_path) {
   YAML::Node root;
   try {
@@ -259,6 +302,14 @@ CaseIdentity case_identity(const std::string& case_path) {
     throw InputError("", {case_path, 0, 0}, std::string("cannot read the case: ") + e.what());
   }
   if (root.IsMap()) root.remove("checkpoint");
+  // The contents of the files the case names are part of the case.
+  std::vector<std::pair<std::string, fs::path>> files;
+  files_named(root, "", fs::path(case_path).parent_path(), files);
+  if (root.IsMap() && !files.empty()) {
+    YAML::Node contents(YAML::NodeType::Map);
+    for (const auto& [key, file] : files) contents[key] = content_hash(file);
+    root[kFileContents] = contents;
+  }
   YAML::Emitter e;
   e << root;
   CaseIdentity id;
@@ -572,6 +623,16 @@ CheckpointState read_checkpoint(const std::string& path, const CaseIdentity& exp
     } catch (const YAML::Exception&) {
       where.clear();
     }
+    const std::string files = std::string(kFileContents) + ".";
+    if (where.rfind(files, 0) == 0)
+      throw InputError("--restart", {},
+                       "checkpoint '" + path + "' was written for another case: the file that '" +
+                           where.substr(files.size()) +
+                           "' names has changed since (its contents differ); restart with the file as it was");
+    if (where == kFileContents)
+      throw InputError("--restart", {},
+                       "checkpoint '" + path + "' holds no record of the files this case names (written by an "
+                       "older hfdem, or the case names a file it did not): it cannot be checked against them");
     throw InputError("--restart", {},
                      "checkpoint '" + path + "' was written for another case" +
                          (where.empty() ? std::string() : " ('" + where + "' differs)") +

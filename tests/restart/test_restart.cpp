@@ -22,6 +22,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
@@ -58,11 +59,13 @@ Result decode(int st, std::string out) {
 // A running hfdem with its stdout + stderr on a pipe.
 class Child {
  public:
-  explicit Child(const std::vector<std::string>& args) {
+  // env: "NAME=value" entries added to the child's environment.
+  explicit Child(const std::vector<std::string>& args, const std::vector<std::string>& env = {}) {
     int p[2];
     if (pipe(p) != 0) throw std::runtime_error("pipe");
     pid_ = fork();
     if (pid_ == 0) {
+      for (const auto& e : env) putenv(const_cast<char*>(e.c_str()));
       dup2(p[1], STDOUT_FILENO);
       dup2(p[1], STDERR_FILENO);
       close(p[0]);
@@ -133,15 +136,18 @@ class Child {
   std::string buf_, output_;
 };
 
-Result run(const std::vector<std::string>& args) {
-  Child c(args);
+Result run(const std::vector<std::string>& args, const std::vector<std::string>& env = {}) {
+  Child c(args, env);
   return c.wait();
 }
 
-// "checkpoint: step N -> PATH" -> PATH
-std::string checkpoint_of(const std::string& line) {
-  auto at = line.find(" -> ");
-  return at == std::string::npos ? std::string() : line.substr(at + 4);
+// Every file and folder under `dir`, with the files' contents: a refused
+// restart must leave it exactly as it was.
+std::map<std::string, std::string> tree(const fs::path& dir) {
+  std::map<std::string, std::string> out;
+  for (const auto& e : fs::recursive_directory_iterator(dir))
+    out[fs::relative(e.path(), dir).string()] = e.is_regular_file() ? slurp(e.path()) : std::string("(folder)");
+  return out;
 }
 
 std::vector<std::string> files_under(const fs::path& dir) {
@@ -181,28 +187,34 @@ void expect_same_outputs(const fs::path& a, const fs::path& b) {
   EXPECT_EQ(ja.dump(), jb.dump());
 }
 
-// Runs `case_file` whole into `ref`; runs it again into `cut`, kills it with
-// SIGKILL once it reported `after` checkpoints, restarts from the newest
-// checkpoint on disk and compares.
-void kill_restart_and_compare(const std::string& case_file, const std::string& name, int after) {
+// Runs `case_file` whole into `ref`; runs it again into `cut` with the test
+// hook HFDEM_TEST_KILL_AT_STEP=kill_at (src/sim/runner.hpp: the run SIGKILLs
+// itself right after that step, after its series row and checkpoint), so the
+// kill falls at the same step every time, no timing involved. kill_at lies
+// a few output rows after the checkpoint of step `checkpoint_at`: the
+// restart continues from that checkpoint and must drop the rows the killed
+// run wrote after it (up to `last_row`). Then restarts and compares.
+void kill_restart_and_compare(const std::string& case_file, const std::string& name, std::int64_t kill_at,
+                              std::int64_t checkpoint_at, std::int64_t last_row) {
   const fs::path ref = scratch(name + "_ref"), cut = scratch(name + "_killed");
   Result r = run({"run", case_file, "--out", ref.string()});
   ASSERT_EQ(r.status, 0) << r.output;
 
-  {
-    Child c({"run", case_file, "--out", cut.string()});
-    std::string line = c.wait_for_lines("checkpoint: step ", after);
-    ASSERT_FALSE(line.empty()) << "the run reported fewer than " << after << " checkpoints";
-    c.signal(SIGKILL);
-    EXPECT_TRUE(fs::exists(checkpoint_of(line))) << line;
-    Result k = c.wait();
-    ASSERT_EQ(k.signal, SIGKILL) << "the run ended before the kill (exit " << k.status << "):\n" << k.output;
-  }
+  Result k = run({"run", case_file, "--out", cut.string()}, {"HFDEM_TEST_KILL_AT_STEP=" + std::to_string(kill_at)});
+  ASSERT_EQ(k.signal, SIGKILL) << "the run was not killed by the hook (exit " << k.status << "):\n" << k.output;
   auto chk = list_checkpoints(cut.string());
   ASSERT_GE(chk.size(), 2u);
+  ASSERT_EQ(chk.back().first, checkpoint_at) << "the newest checkpoint is not the one before the kill";
+  EXPECT_NE(k.output.find("checkpoint: step " + std::to_string(checkpoint_at) + " -> " + chk.back().second),
+            std::string::npos)
+      << k.output;
   const std::string last = chk.back().second;
-  // The killed run is behind the uninterrupted one: its series stops early.
-  EXPECT_LT(slurp(cut / "series.csv").size(), slurp(ref / "series.csv").size());
+  // The killed run is behind the uninterrupted one: its series stops at the
+  // kill, past the checkpoint.
+  const std::string series = slurp(cut / "series.csv");
+  ASSERT_GE(series.size(), 2u);
+  EXPECT_EQ(std::stoll(series.substr(series.rfind('\n', series.size() - 2) + 1)), last_row);
+  EXPECT_LT(series.size(), slurp(ref / "series.csv").size());
 
   Result again = run({"run", case_file, "--restart", last});
   ASSERT_EQ(again.status, 0) << again.output;
@@ -215,16 +227,20 @@ void kill_restart_and_compare(const std::string& case_file, const std::string& n
 }  // namespace
 
 TEST(Restart, DemWithWallsKilledMidRunContinuesBitForBit) {
-  // Killed after the checkpoint of step 1000 (of ~4000): bonds are
-  // breaking and contacts carry load, so the shear history matters.
-  kill_restart_and_compare(kCases + "/dem_walls.yaml", "dem", 10);
+  // Killed at step 1040 (of ~4000), two output rows (interval 25) after
+  // the checkpoint of step 1000 (interval 100): bonds are breaking and
+  // contacts carry load, so the shear history matters.
+  kill_restart_and_compare(kCases + "/dem_walls.yaml", "dem", 1040, 1000, 1025);
   // The loading test's curve continues too (it is rebuilt from the checkpoint).
   const fs::path ref = fs::path(HFDEM_BINARY_DIR) / "test_restart_scratch" / "dem_ref";
   EXPECT_GT(slurp(ref / "stress_strain.csv").size(), 1000u);
 }
 
 TEST(Restart, CoupledKilledMidRunContinuesBitForBit) {
-  kill_restart_and_compare(kCases + "/coupled_small.yaml", "coupled", 2);
+  // Killed at step 175, two output rows (interval 10) after the checkpoint
+  // of step 150 (interval 75; flow solves every 2 steps, so the checkpoint
+  // falls between solves).
+  kill_restart_and_compare(kCases + "/coupled_small.yaml", "coupled", 175, 150, 170);
   const fs::path ref = fs::path(HFDEM_BINARY_DIR) / "test_restart_scratch" / "coupled_ref";
   EXPECT_TRUE(fs::exists(ref / "maps" / "heads_final.csv"));
   EXPECT_TRUE(fs::exists(ref / "network.pvd"));
@@ -337,24 +353,32 @@ TEST(Restart, RefusesAnotherCaseAndDamagedFilesWithExitTwo) {
   other.replace(other.find("stiffness_ratio: 2.5"), 20, "stiffness_ratio: 2.0");
   const fs::path other_case = work / "other.yaml";
   std::ofstream(other_case) << other;
+  // Each refusal below leaves `work` as it was: no run folder, no new or
+  // changed file (the run folder the checkpoint is in included).
+  const auto before = tree(work);
+  auto unchanged = [&](const char* what) { EXPECT_TRUE(tree(work) == before) << what << ": a refused restart wrote"; };
   Result o = run({"run", other_case.string(), "--restart", ck});
   EXPECT_EQ(o.status, 2) << o.output;
   EXPECT_NE(o.output.find("written for another case ('material.stiffness_ratio' differs)"), std::string::npos)
       << o.output;
   EXPECT_EQ(slurp(out / "series.csv"), series) << "a refused restart changed the outputs";
+  unchanged("another case");
+  Result o2 = run({"run", other_case.string(), "--restart", ck, "--out", (work / "o2").string()});
+  EXPECT_EQ(o2.status, 2) << o2.output;
+  unchanged("another case into a new --out");
 
   // A truncated file and a file that is not a checkpoint.
   const std::string bytes = slurp(ck);
   const fs::path cut = work / "cut.chk";
   std::ofstream(cut, std::ios::binary) << bytes.substr(0, bytes.size() / 2);
-  Result t = run({"run", good.string(), "--restart", cut.string(), "--out", (work / "t").string()});
-  EXPECT_EQ(t.status, 2) << t.output;
-  EXPECT_NE(t.output.find("corrupt or truncated"), std::string::npos) << t.output;
-  EXPECT_FALSE(fs::exists(work / "t"));
   std::string flipped = bytes;
   flipped[flipped.size() / 2] ^= 0x10;
   const fs::path flip = work / "flip.chk";
   std::ofstream(flip, std::ios::binary) << flipped;
+  const auto damaged = tree(work);
+  Result t = run({"run", good.string(), "--restart", cut.string(), "--out", (work / "t").string()});
+  EXPECT_EQ(t.status, 2) << t.output;
+  EXPECT_NE(t.output.find("corrupt or truncated"), std::string::npos) << t.output;
   Result f = run({"run", good.string(), "--restart", flip.string(), "--out", (work / "f").string()});
   EXPECT_EQ(f.status, 2) << f.output;
   EXPECT_NE(f.output.find("checksum"), std::string::npos) << f.output;
@@ -363,6 +387,8 @@ TEST(Restart, RefusesAnotherCaseAndDamagedFilesWithExitTwo) {
   EXPECT_NE(g.output.find("is not an hfdem checkpoint"), std::string::npos) << g.output;
   Result m = run({"run", good.string(), "--restart", (work / "missing.chk").string()});
   EXPECT_EQ(m.status, 2) << m.output;
+  EXPECT_NE(m.output.find("cannot open checkpoint"), std::string::npos) << m.output;
+  EXPECT_TRUE(tree(work) == damaged) << "a refused restart of a damaged or missing checkpoint wrote";
 
   // Comments and the checkpoint section may change: accepted.
   std::string edited = "# a new comment\n" + text;
@@ -373,6 +399,50 @@ TEST(Restart, RefusesAnotherCaseAndDamagedFilesWithExitTwo) {
   EXPECT_EQ(e.status, 0) << e.output;
   // Into another folder: the outputs up to the checkpoint come along.
   EXPECT_EQ(slurp(work / "edited" / "series.csv"), series);
+}
+
+TEST(Restart, RefusesACaseWhoseFractureFileChanged) {
+  // coupled_small.yaml with its fractures read from a CSV file. The file's
+  // contents are part of the case's identity (io/checkpoint.hpp): a restart
+  // after the file changed is refused, naming the key that names the file,
+  // even when the change (an aperture) leaves the network's layout as it
+  // was, so that nothing else would notice. About 1 s.
+  const fs::path work = scratch("csv_identity");
+  fs::create_directories(work);
+  std::string text = slurp(kCases + "/coupled_small.yaml");
+  const std::string sets = "    - {type: regular, angle: 0, spacing: 4, offset: 2}\n"
+                           "    - {type: regular, angle: 90, spacing: 4, offset: 2}\n";
+  ASSERT_NE(text.find(sets), std::string::npos);
+  text.replace(text.find(sets), sets.size(), "    - {type: csv, file: fractures.csv}\n");
+  text.replace(text.find("time: {steps: 3000}"), 19, "time: {steps: 120}");
+  text.replace(text.find("checkpoint: {interval: 75, keep: 3}"), 35, "checkpoint: {interval: 50, keep: 3}");
+  const fs::path case_file = work / "case.yaml";
+  std::ofstream(case_file) << text;
+  const std::string csv = "id,x,y,aperture\nh,0,7,0.5\nh,14,7,0.5\nv,7,0,0.5\nv,7,14,0.5\n";
+  std::ofstream(work / "fractures.csv") << csv;
+  const fs::path out = work / "run";
+  Result r = run({"run", case_file.string(), "--out", out.string(), "--quiet"});
+  ASSERT_EQ(r.status, 0) << r.output;
+  auto chk = list_checkpoints(out.string());
+  ASSERT_FALSE(chk.empty());
+  const std::string ck = chk.front().second;
+
+  std::string changed = csv;
+  changed.replace(changed.find("h,0,7,0.5"), 9, "h,0,7,0.4");
+  changed.replace(changed.find("h,14,7,0.5"), 10, "h,14,7,0.4");
+  std::ofstream(work / "fractures.csv") << changed;
+  const auto before = tree(work);
+  Result o = run({"run", case_file.string(), "--restart", ck, "--out", (work / "again").string()});
+  EXPECT_EQ(o.status, 2) << o.output;
+  EXPECT_NE(o.output.find("the file that 'fractures.sets[0].file' names has changed"), std::string::npos)
+      << o.output;
+  EXPECT_TRUE(tree(work) == before) << "a refused restart wrote";
+  // The file as it was: accepted (the identity holds the contents, not the
+  // file's time stamp).
+  std::ofstream(work / "fractures.csv") << csv;
+  Result e = run({"run", case_file.string(), "--restart", ck, "--out", (work / "again").string(), "--quiet"});
+  EXPECT_EQ(e.status, 0) << e.output;
+  EXPECT_EQ(slurp(work / "again" / "series.csv"), slurp(out / "series.csv"));
 }
 
 TEST(Restart, CheckpointRoundTripInProcessIsBitForBit) {
