@@ -4,6 +4,13 @@
 
 #include "cli_run.hpp"
 #include "core/parallel.hpp"
+#include "io/coupled_case.hpp"
+
+#include <sys/wait.h>
+#include <unistd.h>
+#ifdef _OPENMP
+#include <omp.h>
+#endif
 
 #include <algorithm>
 #include <filesystem>
@@ -198,11 +205,50 @@ bool really_two_threads(const nlohmann::json& summary, const std::string& what) 
 }
 }  // namespace
 
+#ifdef _OPENMP
+// The number of threads of a fresh process (forked from the test, which
+// starts no OpenMP team itself) after it built `case_file` and ran `steps`
+// steps with two OpenMP threads allowed. OpenMP starts its team lazily, at
+// the first parallel region that runs on more than one thread, and keeps
+// it: 1 means every loop ran serially, 2 that some loop was split.
+int threads_after_steps(const std::string& case_file, int steps) {
+  const pid_t pid = fork();
+  if (pid == 0) {
+    omp_set_num_threads(2);
+    auto b = hfdem::load_case(case_file);
+    for (int s = 0; s < steps; ++s) b->sim.step();
+    int n = 0;
+    for ([[maybe_unused]] const auto& t : fs::directory_iterator("/proc/self/task")) ++n;
+    _exit(n);
+  }
+  int st = 0;
+  waitpid(pid, &st, 0);
+  return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+}
+#endif
+
+// The cases of the two thread-determinism tests below really run parallel
+// on two threads, and the small cases they replaced did not. Under a second.
+TEST(Cli, ThreadDeterminismCasesRunTheirLoopsOnTwoThreads) {
+#ifndef _OPENMP
+  GTEST_SKIP() << "this build has no OpenMP (HFDEM_OPENMP=OFF): every loop is serial";
+#else
+  EXPECT_EQ(threads_after_steps(kDir + "/valid_small.yaml", 3), 1);
+  EXPECT_EQ(threads_after_steps(kDir + "/lattice_small.yaml", 3), 1);
+  EXPECT_EQ(threads_after_steps(kDir + "/parallel_case.yaml", 3), 2);
+  EXPECT_EQ(threads_after_steps(kDir + "/lattice_parallel.yaml", 3), 2);
+#endif
+}
+
 // The same case on one thread and on two: the same series and snapshots, bit
 // for bit. parallel_case.yaml has 4,608 particles and ~13,500 bonds, above
 // kParallelMin, so that the two-thread run splits its loops (valid_small.yaml,
 // 48 particles, ran both serially). About 3 s.
 TEST(Cli, SameCaseSameSeedBitIdentical) {
+#ifndef _OPENMP
+  GTEST_SKIP() << "this build has no OpenMP (HFDEM_OPENMP=OFF): one thread and two are the same serial run; "
+                  "same-seed determinism is Cli.RunWritesOutputsThatVtkReads";
+#endif
   fs::path a = scratch("det_a"), b = scratch("det_b");
   const std::string c = kDir + "/parallel_case.yaml";
   ASSERT_EQ(run("run " + c + " --quiet --threads 1 --out " + a.string()).status, 0);
@@ -247,25 +293,6 @@ TEST(Cli, LatticeRunWritesPoresAndCracksThatVtkReads) {
   std::string cmd = "/usr/bin/python3 " + kDir + "/read_lattice_vtk.py " + out.string() + " 2>&1";
   int st = std::system(cmd.c_str());
   EXPECT_TRUE(WIFEXITED(st) && WEXITSTATUS(st) == 0) << cmd;
-  // One thread and two: the same series, bit for bit. lattice_parallel.yaml
-  // (4,608 particles, ~9,000 pores, ~13,600 lattice edges) is above
-  // kParallelMin, so the two-thread run splits its loops (lattice_small.yaml,
-  // 672 particles, ran both serially). About 3 s.
-  {
-    const std::string c = kDir + "/lattice_parallel.yaml";
-    fs::path one = scratch("lattice_1thread"), two = scratch("lattice_2threads");
-    ASSERT_EQ(run("run " + c + " --quiet --threads 1 --out " + one.string()).status, 0);
-    ASSERT_EQ(run("run " + c + " --quiet --threads 2 --out " + two.string(), kTwoThreads).status, 0);
-    const auto j2 = nlohmann::json::parse(slurp(two / "summary.json"));
-    really_two_threads(j2, "the two-thread lattice run");
-    EXPECT_GT(j2["particles"].get<long>(), hfdem::kParallelMin);
-    EXPECT_GT(j2["flow"]["pores"].get<long>(), hfdem::kParallelMin);
-    EXPECT_GT(j2["flow"]["edges"].get<long>(), hfdem::kParallelMin);
-    // The fluid moves and cracks the rock (145 bonds, 91 wet pores when written).
-    EXPECT_GT(j2["final"]["bonds_broken_tension"].get<double>(), 50);
-    EXPECT_GT(j2["flow"]["wet_pores"].get<long>(), 30);
-    EXPECT_EQ(slurp(one / "series.csv"), slurp(two / "series.csv"));
-  }
   // 3-D: the pores are tetrahedra in a .vtu.
   fs::path out3 = scratch("lattice3d");
   Result r3 = run("run " + kDir + "/lattice_small_3d.yaml --out " + out3.string() + " --quiet");
@@ -277,6 +304,30 @@ TEST(Cli, LatticeRunWritesPoresAndCracksThatVtkReads) {
   Result rs = run("run " + kDir + "/lattice_small.yaml --restart " + out.string() + "/checkpoints/x.chk --out " +
                   scratch("lattice_restart").string());
   EXPECT_EQ(rs.status, 2) << rs.output;
+}
+
+// A lattice-flow run on one thread and on two: the same series, bit for bit.
+// lattice_parallel.yaml (4,608 particles, ~9,000 pores, ~13,600 lattice
+// edges) is above kParallelMin, so the two-thread run splits its loops (the
+// lattice_small.yaml this compared before, 672 particles, ran both
+// serially). About 3 s.
+TEST(Cli, LatticeRunOnOneAndTwoThreadsBitIdentical) {
+#ifndef _OPENMP
+  GTEST_SKIP() << "this build has no OpenMP (HFDEM_OPENMP=OFF): one thread and two are the same serial run";
+#endif
+  const std::string c = kDir + "/lattice_parallel.yaml";
+  fs::path one = scratch("lattice_1thread"), two = scratch("lattice_2threads");
+  ASSERT_EQ(run("run " + c + " --quiet --threads 1 --out " + one.string()).status, 0);
+  ASSERT_EQ(run("run " + c + " --quiet --threads 2 --out " + two.string(), kTwoThreads).status, 0);
+  const auto j2 = nlohmann::json::parse(slurp(two / "summary.json"));
+  really_two_threads(j2, "the two-thread lattice run");
+  EXPECT_GT(j2["particles"].get<long>(), hfdem::kParallelMin);
+  EXPECT_GT(j2["flow"]["pores"].get<long>(), hfdem::kParallelMin);
+  EXPECT_GT(j2["flow"]["edges"].get<long>(), hfdem::kParallelMin);
+  // The fluid moves and cracks the rock (145 bonds, 91 wet pores when written).
+  EXPECT_GT(j2["final"]["bonds_broken_tension"].get<double>(), 50);
+  EXPECT_GT(j2["flow"]["wet_pores"].get<long>(), 30);
+  EXPECT_EQ(slurp(one / "series.csv"), slurp(two / "series.csv"));
 }
 
 }  // namespace

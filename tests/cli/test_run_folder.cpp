@@ -132,6 +132,14 @@ TEST(RunFolder, ForceRefusesAFolderARunningHfdemWrites) {
   EXPECT_EQ(r.status, 2) << r.output;
   EXPECT_NE(r.output.find("'" + out.string() + "' is being written by a running hfdem"), std::string::npos)
       << r.output;
+  // A restart whose outputs would go there is refused too (the checkpoint
+  // comes from another run of the same case).
+  const fs::path other = scratch("running_other");
+  make_run(other);
+  const fs::path ck = fs::directory_iterator(other / "checkpoints")->path();
+  Result rs = run("run " + kCase + " --quiet --restart " + ck.string() + " --out " + out.string());
+  EXPECT_EQ(rs.status, 2) << rs.output;
+  EXPECT_NE(rs.output.find("is being written by a running hfdem"), std::string::npos) << rs.output;
   EXPECT_EQ(contents(out), before);
   kill(pid, SIGKILL);
   int st = 0;
