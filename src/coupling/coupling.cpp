@@ -30,9 +30,9 @@ void HydroCoupling::start(Simulation& sim) {
   aperture_law_.resize(net_.nodes.size());
   for (std::size_t k = 0; k < net_.nodes.size(); ++k) {
     double e0 = net_.nodes[k].initial_aperture;
-    // A cell with no solid (outside the rock) keeps its aperture.
-    double phi0 = phi0_[k] > 0 ? phi0_[k] : 1.0;
-    aperture_law_[k] = {e0, phi0, cfg_.aperture_min_factor * e0, cfg_.aperture_max_factor * e0};
+    // A cell with no solid (outside the rock, phi0 = 1) follows eq. 9 as
+    // any other; one with no void (phi0 <= 0) keeps e0 (PorosityAperture).
+    aperture_law_[k] = {e0, phi0_[k], cfg_.aperture_min_factor * e0, cfg_.aperture_max_factor * e0};
   }
   solve();
   rebuild_stencils(sim);

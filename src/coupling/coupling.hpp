@@ -44,6 +44,13 @@ class HydroCoupling : public StepHook {
   const std::vector<double>& porosity() const { return phi_; }
   const std::vector<double>& initial_porosity() const { return phi0_; }
   const std::vector<int>& well_nodes() const { return wells_; }
+  // Nodes whose porosity cell held no void at the start: their aperture
+  // stays at its initial value (PorosityAperture::coupled()).
+  std::size_t uncoupled_nodes() const {
+    std::size_t n = 0;
+    for (const auto& l : aperture_law_) n += !l.coupled();
+    return n;
+  }
   // Rate the wells feed into the network (+ injection).
   double injection_rate() const;
   std::int64_t solves() const { return solves_; }

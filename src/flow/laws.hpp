@@ -67,7 +67,15 @@ struct PorosityAperture {
   double e_min = 0.0;  // lower clamp
   double e_max = HUGE_VAL;  // upper clamp
 
+  // A cell with no void at the start (phi0 <= 0: the cell lies inside the
+  // solid, e.g. a porosity cell smaller than a particle) has no reference
+  // porosity, so eq. 9 is undefined there: such a node keeps its initial
+  // aperture e0 (clamped) for the whole run, whatever its porosity does.
+  // The coupled case warns about every such node (io/coupled_case.cpp).
+  bool coupled() const { return phi0 > 0; }
+
   double evaluate(double phi) const {
+    if (!coupled()) return std::clamp(e0, e_min, e_max);
     const double ratio = std::max(phi, 0.0) / phi0;
     const double e = e0 * ratio * std::sqrt(ratio);
     return std::clamp(e, e_min, e_max);

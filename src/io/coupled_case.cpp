@@ -168,6 +168,11 @@ std::unique_ptr<BuiltCase> load_case(const std::string& path) {
                          "boundary: no fluid can flow (add fractures that reach the domain's sides)");
     }
   }
+  if (const std::size_t n = out->coupling->uncoupled_nodes(); n > 0)
+    out->setup.warnings.push_back(std::to_string(n) +
+                                  " network node(s) have a porosity cell with no void at the start (phi0 = 0): "
+                                  "eq. 9 has no reference there, so their apertures stay at the initial value "
+                                  "(a larger coupling.porosity_cell includes pore space)");
   if (rep.clusters_isolated > 0)
     out->setup.warnings.push_back(std::to_string(rep.clusters_isolated) + " fracture cluster(s) (" +
                                   std::to_string(rep.nodes_isolated) +

@@ -1,2 +1,4 @@
 hfdem_test(test_coupling_laws unit hfdem_lib test_coupling_laws.cpp)
 hfdem_test(test_coupled verification hfdem_lib test_coupled.cpp)
+hfdem_test(test_paper_case_reduced verification hfdem_lib test_paper_case_reduced.cpp)
+add_dependencies(test_paper_case_reduced hfdem)

@@ -111,6 +111,42 @@ time: {end_time: 150}
   EXPECT_GT(b->coupling->injection_rate(), 0.0);
 }
 
+TEST(Coupled, PorosityCellWithNoVoidKeepsItsAperture) {
+  // A porosity cell of 0.2 d around an intersection that lies inside a disc
+  // holds no void (phi0 = 0): those nodes keep the fractures' aperture 0.5
+  // exactly, through a compaction that changes the other nodes' porosity,
+  // and the set-up warns. (Before, phi0 = 0 was replaced by 1 and the
+  // aperture dropped to its lower clamp 0.05 at the first step.)
+  std::string path = write_case("no_void", block_case(24, 28, R"(coupling: {porosity_cell: 0.2}
+walls:
+  x_min: {mode: velocity, velocity: 0.001}
+  x_max: {mode: velocity, velocity: -0.001}
+flow:
+  boundary: {xmin: 1, xmax: 0}
+time: {steps: 200}
+)"));
+  auto b = load_case(path);
+  ASSERT_TRUE(b->coupling);
+  const auto& phi0 = b->coupling->initial_porosity();
+  std::size_t solid = 0, open = 0;
+  for (double v : phi0) (v <= 0 ? solid : open) += 1;
+  ASSERT_GT(solid, 0u) << "the case must have cells with no void";
+  ASSERT_GT(open, 0u);
+  EXPECT_EQ(b->coupling->uncoupled_nodes(), solid);
+  bool warned = false;
+  for (const auto& w : b->setup.warnings) warned |= w.find("no void") != std::string::npos;
+  EXPECT_TRUE(warned);
+  for (int s = 0; s < 200; ++s) b->sim.step();
+  const auto& nodes = b->coupling->network().nodes;
+  const auto& phi = b->coupling->porosity();
+  std::size_t changed = 0;
+  for (std::size_t k = 0; k < nodes.size(); ++k) {
+    if (phi0[k] <= 0) EXPECT_EQ(nodes[k].aperture, nodes[k].initial_aperture) << k;
+    else changed += phi[k] != phi0[k];
+  }
+  EXPECT_GT(changed, 0u);  // the compaction did move the rock
+}
+
 TEST(Coupled, NetworkThatDoesNotReachTheBoundaryIsRejected) {
   // One fracture inside the rock, the well on it: no path to a fixed pressure.
   const std::string text =

@@ -91,6 +91,17 @@ TEST(PorosityAperture, ClampsToBounds) {
   EXPECT_NEAR(law.evaluate(0.25), std::pow(1.25, 1.5), 1e-15);
 }
 
+TEST(PorosityAperture, CellWithNoVoidKeepsItsInitialAperture) {
+  // phi0 = 0 (no void in the cell at the start): eq. 9 has no reference, so
+  // the node keeps e0 whatever its porosity (defect: it was driven to e_min).
+  const PorosityAperture law{0.7, 0.0, 0.07, 7.0};
+  EXPECT_FALSE(law.coupled());
+  for (double phi : {0.0, 0.1, 0.5, 1.0}) EXPECT_EQ(law.evaluate(phi), 0.7) << phi;
+  const PorosityAperture clamped{0.7, -1e-3, 1.0, 7.0};  // e0 below its own clamp
+  EXPECT_EQ(clamped.evaluate(0.3), 1.0);
+  EXPECT_TRUE((PorosityAperture{0.7, 1.0, 0.0, HUGE_VAL}.coupled()));  // no solid: eq. 9 with phi0 = 1
+}
+
 TEST(ApertureRatios, FollowEquation22) {
   // Three nodes in a chain; apertures raised at one node. Eq. 22a sums both
   // ends of every segment: (2+3) + (3+1) over (1+1) + (1+1) = 9/4. Eq. 22b sums

@@ -4,6 +4,7 @@
 
 #include <sys/wait.h>
 
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -31,6 +32,18 @@ TEST(PaperCase, ApertureAndPermeabilityRiseAndFailureIsMostlyShear) {
   // The steady solve conserves mass at every step.
   EXPECT_LT(j["flow"]["worst_mass_balance_relative"].get<double>(), 1e-10);
   EXPECT_NEAR(j["time"].get<double>(), 600.0, 0.5);
+  // Regression guard: the run is deterministic (any thread count), so seed
+  // 1's values, as docs/reproduction.md lists them, must come back. 1e-9
+  // relative on the ratios and exact counts: a change of the physics, or of
+  // the order of its floating-point operations, moves a chaotic run by far
+  // more; an intended change updates these and docs/reproduction.md.
+  const double aperture = fin["mean_aperture_ratio"].get<double>(), perm = fin["permeability_ratio"].get<double>();
+  std::printf("[paper case] seed 1: aperture ratio %.15g permeability ratio %.15g broken tension %.0f shear %.0f\n",
+              aperture, perm, fin["bonds_broken_tension"].get<double>(), fin["bonds_broken_shear"].get<double>());
+  EXPECT_NEAR(aperture, 2.1171417076210175, 1e-9 * 2.117);
+  EXPECT_NEAR(perm, 5.140900777660697, 1e-9 * 5.141);
+  EXPECT_EQ(fin["bonds_broken_tension"].get<double>(), 3351);
+  EXPECT_EQ(fin["bonds_broken_shear"].get<double>(), 15304);
   for (const char* m : {"heads_first_step.csv", "heads_final.csv", "displacement_x_t300.csv", "displacement_y_t300.csv",
                         "bonds_t300.csv", "bonds_t600.csv"})
     EXPECT_TRUE(fs::exists(out / "maps" / m)) << m;

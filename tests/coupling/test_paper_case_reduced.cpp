@@ -1,0 +1,82 @@
+// The paper's coupled case (cases/deng2011.yaml) reduced for the default
+// suite: the same file with every key as shipped except the size of the
+// rock (38 x 44 discs, a 40 d square: three fractures a side instead of
+// nine), the well at the centre intersection of the smaller square and the
+// end time (150 instead of 600 t0). It runs the command line end to end.
+//
+// It checks what the full run checks (both ratios rise, permeability
+// faster; shear dominates; mass balance) and, as a regression guard, the
+// values of seed 1: the run is deterministic (same results on any thread
+// count, tested elsewhere), so any change of the physics or of the order
+// of its floating-point operations moves them. They are asserted to 1e-9
+// relative (the ratios) and exactly (the counts): round-off in a chaotic
+// run grows, so a change of operation order alone shows up here too;
+// when a change is intended, update the values below and say so in
+// docs/reproduction.md (the full run's guard is in tests/long).
+#include <gtest/gtest.h>
+
+#include <sys/wait.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "../common/test_files.hpp"
+
+namespace fs = std::filesystem;
+using hfdem::test_util::slurp;
+
+namespace {
+// Replaces the one occurrence of `from` (the test fails if it is not there
+// exactly once, so a changed paper case does not silently stop reducing).
+void replace_once(std::string& s, const std::string& from, const std::string& to) {
+  const auto at = s.find(from);
+  ASSERT_NE(at, std::string::npos) << "cases/deng2011.yaml no longer has '" << from << "'";
+  ASSERT_EQ(s.find(from, at + 1), std::string::npos) << "'" << from << "' occurs twice";
+  s.replace(at, from.size(), to);
+}
+
+// Seed 1 of the reduced case (see the header comment).
+constexpr double kApertureSeed1 = 1.28236693471008;
+constexpr double kPermeabilitySeed1 = 1.62159725782733;
+constexpr double kTensionSeed1 = 454;
+constexpr double kShearSeed1 = 1843;
+}  // namespace
+
+TEST(PaperCaseReduced, RatiosRiseShearDominatesAndSeedOneIsReproduced) {
+  std::string yaml = slurp(fs::path(HFDEM_SOURCE_DIR) / "cases" / "deng2011.yaml");
+  ASSERT_FALSE(yaml.empty());
+  replace_once(yaml, "nx: 93 ", "nx: 38 ");
+  replace_once(yaml, "ny: 108 ", "ny: 44 ");
+  replace_once(yaml, "position: [50, 50]", "position: [20, 20]");
+  replace_once(yaml, "end_time: 600 ", "end_time: 150 ");
+  replace_once(yaml, "maps_at: [300, 600]", "maps_at: [150]");
+  const auto path = hfdem::test_util::write_case("test_paper_reduced", "case", yaml);
+  const fs::path out = path.parent_path() / "run";
+  const std::string cmd = std::string(HFDEM_BINARY_DIR) + "/hfdem run " + path.string() + " --quiet --out " +
+                          out.string() + " > " + (path.parent_path() / "log.txt").string() + " 2>&1";
+  const int st = std::system(cmd.c_str());
+  ASSERT_TRUE(WIFEXITED(st) && WEXITSTATUS(st) == 0) << cmd << "\n" << slurp(path.parent_path() / "log.txt");
+  const auto j = nlohmann::json::parse(slurp(out / "summary.json"));
+  const auto& fin = j["final"];
+  const double aperture = fin["mean_aperture_ratio"].get<double>();
+  const double perm = fin["permeability_ratio"].get<double>();
+  const double tension = fin["bonds_broken_tension"].get<double>();
+  const double shear = fin["bonds_broken_shear"].get<double>();
+  std::printf("[paper reduced] aperture ratio %.15g permeability ratio %.15g broken tension %.0f shear %.0f\n",
+              aperture, perm, tension, shear);
+  // The paper's qualitative results (Table 1, "dominated by shear").
+  EXPECT_GT(aperture, 1.05);
+  EXPECT_GT(perm, aperture);
+  EXPECT_GT(shear, 2 * tension);
+  EXPECT_LT(j["flow"]["worst_mass_balance_relative"].get<double>(), 1e-10);
+  EXPECT_NEAR(j["time"].get<double>(), 150.0, 0.5);
+  EXPECT_TRUE(fs::exists(out / "maps" / "bonds_t150.csv"));
+  // Seed 1, as run at the commit that set them (see the header comment).
+  EXPECT_NEAR(aperture, kApertureSeed1, 1e-9 * kApertureSeed1);
+  EXPECT_NEAR(perm, kPermeabilitySeed1, 1e-9 * kPermeabilitySeed1);
+  EXPECT_EQ(tension, kTensionSeed1);
+  EXPECT_EQ(shear, kShearSeed1);
+}
