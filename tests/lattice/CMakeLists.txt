@@ -1,7 +1,18 @@
 hfdem_test(test_lattice_geometry unit hfdem_lib test_lattice_geometry.cpp)
 hfdem_test(test_lattice_flow unit hfdem_lib test_lattice_flow.cpp)
 target_include_directories(test_lattice_flow PRIVATE ${PROJECT_SOURCE_DIR}/tests)
-# The hydraulic-fracture verifications take minutes: label long (make test-long).
-hfdem_test(test_lattice_verification long hfdem_lib test_lattice_verification.cpp)
-set_tests_properties(${test_lattice_verification_TESTS} PROPERTIES TIMEOUT 3600)
+# The pipe law against closed forms (one pipe between two pores; < 0.1 s).
+hfdem_test(test_lattice_pipe unit hfdem_lib test_lattice_pipe.cpp)
+# The hydraulic-fracture verifications (docs/verification.md section C): one
+# binary, two sets. LatticeVerification.* are the full runs (minutes each):
+# label long (make test-long). LatticeVerificationReduced.* are the same
+# cases on coarser plates (each < 20 s on one core): label verification, in
+# the default suite.
+add_executable(test_lattice_verification test_lattice_verification.cpp)
+target_link_libraries(test_lattice_verification PRIVATE hfdem_lib GTest::gtest GTest::gtest_main hfdem_warnings)
+target_compile_definitions(test_lattice_verification PRIVATE HFDEM_BINARY_DIR="${PROJECT_BINARY_DIR}")
 target_include_directories(test_lattice_verification PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+gtest_discover_tests(test_lattice_verification TEST_FILTER "LatticeVerification.*"
+                     PROPERTIES LABELS long TIMEOUT 3600 DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(test_lattice_verification TEST_FILTER "LatticeVerificationReduced.*"
+                     PROPERTIES LABELS verification TIMEOUT 300 DISCOVERY_TIMEOUT 60)
