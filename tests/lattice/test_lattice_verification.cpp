@@ -7,7 +7,9 @@
 #include <cstdlib>
 #include <fstream>
 #include <numbers>
+#include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "common/test_files.hpp"
 #include "io/coupled_case.hpp"
@@ -26,6 +28,21 @@ std::unique_ptr<BuiltCase> load_text(const std::string& name, const std::string&
   return load_case(test_util::write_case("lattice", name, yaml).string());
 }
 
+// printf into a string (the case texts take the plate's numbers).
+template <class... A>
+std::string format(const char* f, A... a) {
+  std::vector<char> buf(8192);
+  const int n = std::snprintf(buf.data(), buf.size(), f, a...);
+  if (n < 0 || static_cast<std::size_t>(n) >= buf.size()) throw std::length_error("format: case text too long");
+  return std::string(buf.data(), static_cast<std::size_t>(n));
+}
+
+// In-plane Young's modulus of the bonded hex lattice (K_n = 1, K_s = 0.4):
+// 2 sqrt(3) K_n (K_n + K_s) / (3 K_n + K_s) = 1.4264 (case 8).
+const double kE = 2 * std::sqrt(3.0) * 1.0 * 1.4 / 3.4;
+// y of the line halfway between hex rows j and j + 1 (rows at 0.5 + j sqrt(3)/2).
+double between_rows(int j) { return 0.5 + (j + 0.5) * std::sqrt(3.0) / 2; }
+
 // ---------------------------------------------------------------------------
 // Case 20, Sneddon: a straight crack of half-length a in a bonded plate,
 // pressure p inside, no far-field stress. In a 2-D elastic medium with
@@ -34,31 +51,72 @@ std::unique_ptr<BuiltCase> load_text(const std::string& name, const std::string&
 // the 2-D constants E = E3 / (1 - nu3^2), nu = nu3 / (1 - nu3)).
 // The plate: a hexagonal lattice of discs (spacing L = 1, radius 0.499: the
 // contact springs never engage at these strains) bonded with K_n = 1, K_s =
-// 0.4 per unit thickness, whose in-plane constants are E = 2 sqrt(3) K_n
-// (K_n + K_s)/(3 K_n + K_s) = 1.4264, nu = 0.176 (VERIFICATION.md case 8:
-// measured on this lattice by test_verification_assemblies, within 0.5 %).
-// The crack is a natural fracture between two rows: it cuts the 51 bonds
-// that cross it (midpoints x = 37.25 .. 62.25, every L/2), and the pores
-// joined across them, 36.75 .. 62.75, are the crack's: a = 12.75 +- 0.25; the pores along it are joined by open pipes,
-// the rest of the lattice is impermeable (residual aperture 0), and a well
-// holds p in the crack (steady flow: the crack is at p throughout). The
-// pressure acts on the crack faces through the pore-pressure forces.
-// Opening: the relative normal displacement of the two discs of each cut
-// bond, at the bond's midpoint x.
-// Tolerance 10 % (the issue's) on the opening at |x| <= 0.8 a; expected
-// errors: the crack length is defined to within half a pore (the last pore
-// at each tip is half inside: +-0.25 L on a = 12.75, 2 % on w), the finite plate
-// (half-width b = 50: K rises by ~sqrt(sec(pi a / 2 b)) - 1 = 1.0 %), and the
-// lattice's discreteness near the tips (why |x| > 0.8 a is left out).
+// 0.4 per unit thickness, whose in-plane constants are E = 1.4264, nu =
+// 0.176 (VERIFICATION.md case 8: measured on this lattice by
+// test_verification_assemblies, within 0.5 %).
+// The crack is a natural fracture between two rows: it cuts the 4a bonds
+// that cross it (midpoints xc - a + 0.25 .. xc + a - 0.25, every L/2), and
+// the pores joined across them are the crack's: a is known to +-0.25 (the
+// crack tip lies between the last cut and the first intact bond); the pores
+// along it are joined by open pipes, the rest of the lattice is impermeable
+// (residual aperture 0), and a well holds p in the crack (steady flow: the
+// crack is at p throughout). The pressure acts on the crack faces through
+// the pore-pressure forces. Opening: the relative normal displacement of
+// the two discs of each cut bond, at the bond's midpoint x; compared at
+// |x| <= 0.8 a (the lattice's discreteness rules the last pores at the tips).
+//
+// Why the lattice opens by +6 .. +7 % on the full plate (the earlier budget,
+// "+-2 % tip position, +1 % finite plate", left 3-4 % unexplained: the 1 %
+// was the K factor of the strip, not its opening's). Two effects, each
+// measured on its own:
+//  - the gauge: the discs either side of the crack sit sqrt(3)/2 L apart,
+//    and the material between them (the lattice's cells reach the crack
+//    line) is compressed by the pressure: sigma_xx = sigma_yy = -p on the
+//    faces, so the measured opening is w - g with g = sqrt(3)/2 (1 - nu) p /
+//    E = 0.714 p / E, i.e. -0.714 / (4 sqrt(a^2 - x^2)) relative: -1.4 %
+//    (centre) .. -2.3 % (0.8 a) for a = 12.75, -2.9 .. -4.8 % for a = 6.25;
+//  - the finite plate: the opening of a centre crack in a strip of
+//    half-width b is w V(a/b), V(s) = -0.071 - 0.535 s + 0.169 s^2 + 0.020 s^3
+//    - 1.071 ln(1 - s) / s (Tada, Paris & Irwin; by superposition the same
+//    for a pressurised crack in a free plate): +0.9 % at a/b = 0.125, +4.0 %
+//    at 0.25. A square plate with free top and bottom edges is softer than
+//    the infinite strip: measured (the reduced plate, a/b = 0.25, less its
+//    gauge term) +7.8 %.
+// The long test SneddonGaugeAndPlateSize checks the pair: a = 6.25 in the
+// b = 50 plate (a/b = 0.125, where the strip's V holds to ~1 %) opens as
+// w V(0.125) - g to within 1.5 % (measured +0.1 .. +0.3 %): the lattice's
+// discreteness is the gauge term, the tip position is right to ~0.3 %
+// (a = 12.75 and 6.25 as defined above), and the pressure past the tips
+// adds < 0.5 %. So the expected error is F(a/b) - g / w with F(0.25) =
+// +7.8 % (+-1 %: between the square plate's measured +7.8 and a/b = 0.255
+// of the full plate, E and nu to 0.5 %):
+//   full plate (a = 12.75, b = 50):   +5.5 % (0.8 a) .. +6.4 % (centre),
+//   reduced (a = 6.25, b = 25):       +3.0 % (0.8 a) .. +4.9 % (centre),
+// and the tests assert [+4 %, +9 %] and [+1.5 %, +7 %] (measured: +6.0 ..
+// +7.3 % and +2.8 .. +5.2 %). A modulus, pressure or arc-force law wrong by
+// ~2 % leaves the band.
+// Issue 11's defects 4-6 (src/coupling/lattice_flow.cpp) do not touch this
+// case: no bond breaks (defect 4), the sides are sealed (5), and the crack
+// stays joined to its well (6).
 // ---------------------------------------------------------------------------
-TEST(LatticeVerification, SneddonCrackOpening) {
-  const double p = 1e-3, a = 12.75;
-  const double E = 2 * std::sqrt(3.0) * 1.0 * 1.4 / 3.4;
-  auto b = load_text("sneddon", R"(
-name: sneddon
+struct SneddonRun {
+  const char* name;
+  int nx, ny, row;  // plate; the crack lies between rows row and row + 1
+  double a, xc;     // half-length, centre
+  int steps;
+  double lo, hi;  // asserted band of w / w_ref - 1 over |x| <= 0.8 a
+  // w_ref = 4 p sqrt(a^2 - x^2) / E x plate_factor - gauge x 0.714 p / E:
+  // Sneddon's (1, 0), or with the finite strip and the gauge term (V(a/b), 1).
+  double plate_factor = 1.0, gauge = 0.0;
+};
+
+void sneddon(const SneddonRun& run) {
+  const double p = 1e-3, a = run.a, E = kE, y = between_rows(run.row), xc = run.xc;
+  auto b = load_text(run.name, format(R"(
+name: %s
 dimension: 2
 units: normalised
-particles: {packing: hex, nx: 100, ny: 116, radius: 0.5, radius_range: [0.998, 0.998]}
+particles: {packing: hex, nx: %d, ny: %d, radius: 0.5, radius_range: [0.998, 0.998]}
 material:
   density: 1
   modulus: 1
@@ -72,16 +130,15 @@ fractures:
   sets:
     - type: list
       fractures:
-        - {points: [[37.0, 50.296], [62.5, 50.296]]}
+        - {points: [[%.17g, %.17g], [%.17g, %.17g]]}
 lattice_flow:
   residual_aperture: 0
   wells:
-    - {position: [49.75, 50.296], pressure: 0.001}
-)");
+    - {position: [%.17g, %.17g], pressure: 0.001}
+)", run.name, run.nx, run.ny, xc - a, y, xc + a, y, xc, y));
   Simulation& sim = b->sim;
   const LatticeFlow& lat = *b->lattice;
-  // Centre of the crack and the pairs that straddle it.
-  const double xc = 49.75;
+  // The pairs that straddle the crack.
   std::vector<std::pair<std::size_t, std::size_t>> cut;
   for (std::size_t e = 0; e < lat.lattice().edges.size(); ++e)
     if (lat.edge_kind(e) == 3) {
@@ -89,12 +146,13 @@ lattice_flow:
       if (sim.particles.x[ia].y < sim.particles.x[ib].y) std::swap(ia, ib);
       cut.emplace_back(ia, ib);  // (above, below)
     }
-  ASSERT_GT(cut.size(), 40u);
+  ASSERT_EQ(cut.size(), static_cast<std::size_t>(std::lround(4 * a)));
   // Quasi-static: run until the opening at the centre has settled (its
-  // change over the last 1,000 of 12,000 steps below 0.5 %; local damping
-  // 0.7 relaxes the plate's slowest mode in ~10,000 steps: at 6,000 the
-  // opening is still 1 % short and rising; from 10,000 to 24,000 it moves
-  // by 3e-5 relative). SNEDDON_STEPS overrides the count.
+  // change over the last 1,000 steps below 0.5 %). Local damping 0.7
+  // relaxes the plate's slowest mode in a number of steps proportional to
+  // its size: ~10,000 for the full plate (at 6,000 the opening is still 1 %
+  // short and rising; from 10,000 to 24,000 it moves by 3e-5 relative),
+  // half that for the reduced one. SNEDDON_STEPS overrides the count.
   auto centre_opening = [&] {
     double w = 0, best = 1e300;
     for (auto [i, j] : cut) {
@@ -107,45 +165,69 @@ lattice_flow:
     return w;
   };
   double w_before = 0;
-  const int steps = std::getenv("SNEDDON_STEPS") ? std::atoi(std::getenv("SNEDDON_STEPS")) : 12000;
+  const int steps = std::getenv("SNEDDON_STEPS") ? std::atoi(std::getenv("SNEDDON_STEPS")) : run.steps;
   for (int s = 0; s < steps; ++s) {
     sim.step();
     if (s == steps - 1001) w_before = centre_opening();
-    if (s % 2000 == 1999) std::printf("sneddon step %d centre opening %.6e\n", s + 1, centre_opening());
+    if (s % 2000 == 1999) std::printf("%s step %d centre opening %.6e\n", run.name, s + 1, centre_opening());
   }
   const double settle = std::abs(centre_opening() / w_before - 1);
-  std::printf("sneddon centre opening changed by %.2e over the last 1000 steps\n", settle);
+  std::printf("%s centre opening changed by %.2e over the last 1000 steps\n", run.name, settle);
   EXPECT_LT(settle, 5e-3) << "not at rest";
-  std::ofstream csv(test_util::scratch("lattice", "sneddon_profile.csv"));
+  std::ofstream csv(test_util::scratch("lattice", std::string(run.name) + "_profile.csv"));
   csv << "x,w,w_sneddon\n";
-  double worst = 0;
+  double lo = 1e300, hi = -1e300;
   int compared = 0;
   for (auto [i, j] : cut) {
     const Vec3 mid = (sim.particles.x0[i] + sim.particles.x0[j]) * 0.5;
     const double x = mid.x - xc;
     const double w = sim.particles.displacement(i).y - sim.particles.displacement(j).y;
-    if (std::abs(x) > 0.8 * a) {
-      csv << x << ',' << w << ',' << 4 * p * std::sqrt(std::max(0.0, a * a - x * x)) / E << '\n';
-      continue;
-    }
-    const double w_exact = 4 * p * std::sqrt(a * a - x * x) / E;
+    const double w_sneddon = 4 * p * std::sqrt(std::max(0.0, a * a - x * x)) / E;
+    csv << x << ',' << w << ',' << w_sneddon << '\n';
+    if (std::abs(x) > 0.8 * a) continue;
+    const double w_exact = w_sneddon * run.plate_factor - run.gauge * std::sqrt(3.0) / 2 * (1 - 0.176) * p / E;
     const double err = w / w_exact - 1;
-    worst = std::max(worst, std::abs(err));
+    lo = std::min(lo, err);
+    hi = std::max(hi, err);
     ++compared;
-    std::printf("sneddon x=%8.3f w=%.6e exact=%.6e err=%+.4f\n", x, w, w_exact, err);
-    csv << x << ',' << w << ',' << w_exact << '\n';
+    std::printf("%s x=%8.3f w=%.6e exact=%.6e err=%+.4f\n", run.name, x, w, w_exact, err);
   }
-  EXPECT_GT(compared, 30);
-  std::printf("sneddon worst |error| over |x| <= 0.8 a: %.4f (%d pairs)\n", worst, compared);
-  EXPECT_LT(worst, 0.10);
+  EXPECT_GE(compared, static_cast<int>(3.2 * a));  // every pair at |x| <= 0.8 a: 2 per L
+  std::printf("%s error over |x| <= 0.8 a: %+.4f .. %+.4f (%d pairs); asserted band %+.3f .. %+.3f\n", run.name, lo,
+              hi, compared, run.lo, run.hi);
+  EXPECT_GE(lo, run.lo);
+  EXPECT_LE(hi, run.hi);
 }
 
-}  // namespace
-}  // namespace hfdem
+// V(s) of the centre-cracked strip (Tada, Paris & Irwin): the opening of a
+// crack of half-length a in a strip of half-width b is V(a/b) times the
+// infinite plate's.
+double strip_opening_factor(double s) {
+  return -0.071 - 0.535 * s + 0.169 * s * s + 0.020 * s * s * s - 1.071 * std::log(1 - s) / s;
+}
 
-namespace hfdem {
-namespace {
+// The explanation of the errors above, measured: a = 6.25 in the full plate
+// (a/b = 0.125) against Sneddon x V(0.125) less the gauge term, to 1.5 %
+// (the square plate vs the strip at this a/b, < 1 %; E and nu, 0.5 %).
+// Measured +0.1 .. +0.3 %. ~3 min on one core.
+TEST(LatticeVerification, SneddonGaugeAndPlateSize) {
+  SneddonRun run{"sneddon_a6_b50", 100, 116, 57, 6.25, 49.75, 12000, -0.015, 0.015};
+  run.plate_factor = strip_opening_factor(6.25 / 50);
+  run.gauge = 1;
+  sneddon(run);
+}
+// The full plate: 100 x 116 discs (11,600), a = 12.75, b = 50; 12,000
+// steps. ~3 min on one core.
+TEST(LatticeVerification, SneddonCrackOpening) {
+  sneddon({"sneddon", 100, 116, 57, 12.75, 49.75, 12000, 0.04, 0.09});
+}
 
+// Half the plate: 50 x 58 discs (2,900), a = 6.25, b = 25 (the same a/b),
+// 6,000 steps (the slowest mode relaxes in half the steps: the centre moves
+// by 3.5e-4 over the last 1,000). ~8 s on one core.
+TEST(LatticeVerificationReduced, SneddonCrackOpening) {
+  sneddon({"sneddon_reduced", 50, 58, 28, 6.25, 25.25, 6000, 0.015, 0.07});
+}
 // ---------------------------------------------------------------------------
 // Case 19, Hubbert-Willis breakdown: a borehole of radius R in a bonded plate
 // under unequal far-field stresses S_H (along y) > S_h (along x), no pore
@@ -160,29 +242,49 @@ namespace {
 // sigma_c / E_b of the lattice (K_n = E_b, A = 2R: sigma_b = E_b eps), so
 // T = E sigma_c / E_b with the lattice's E = 1.4264 E_b (case 8).
 // Breakdown: the well pressure at the first bond failure after the ramp
-// started. Tolerance 15 % and 15 deg (the issue's). Expected deviations: the
-// lattice's strain criterion also feels the radial stress at the wall
-// (eps_theta E = sigma_theta + nu p: -nu/(1+nu) = -15 % on p_b), against the
-// averaging of the hoop-stress peak over the first bond (+(1 + L/2R)^2 - 1
-// = +13 % for R = 8 L): the measured value says how these combine.
+// started. Tolerance 15 % and 15 deg (the issue's), for both plates.
+// Expected deviations: the lattice's strain criterion also feels the radial
+// stress at the wall (eps_theta E = sigma_theta + nu p: -nu/(1+nu) = -15 %
+// on p_b), against the averaging of the hoop-stress peak over the first bond
+// (+(1 + L/2R)^2 - 1 = +13 % for R = 8 L, +17 % for R = 6 L). Measured:
+// -11.5 % (R = 8), -12.6 % (R = 6; -13.7 % with the full plate's slower
+// ramp and longer settling), -21.5 % (R = 4, 35 x 40 discs: outside the
+// tolerance, why the reduced test uses R = 6): smaller holes break earlier,
+// against the averaging argument; the wall is a polygon of discs whose
+// corners concentrate the hoop stress more the fewer they are. So there is
+// no derived bound tighter than the issue's to assert; the angle likewise
+// (each wing runs along a cleavage direction, see below: 5.1 deg for
+// R = 8, 3.9 deg for R = 6, but 18 deg for R = 8 with the faster ramp).
+// Issue 11's defects: the breakdown comes before any bond has broken, so
+// defect 4 (a broken bond's aperture) can move only the wings after it and
+// their orientation; defects 5 and 6 do not apply (sealed sides, the wings
+// stay joined to the hole).
 // ---------------------------------------------------------------------------
-TEST(LatticeVerification, HubbertWillisBreakdown) {
+struct HubbertWillisRun {
+  const char* name;
+  int nx, ny;
+  double cx, cy, R;  // the hole
+  double t_ramp, rate;
+  std::size_t min_well_pores;
+  double tol, tol_deg;
+};
+
+void hubbert_willis(const HubbertWillisRun& run) {
   const double Sh = 1e-4, SH = 2e-4, sigma_c = 2e-4;
-  const double E = 2 * std::sqrt(3.0) * 1.0 * 1.4 / 3.4;
-  const double T = E * sigma_c / 1.0;
+  const double T = kE * sigma_c / 1.0;
   const double pb_exact = 3 * Sh - SH + T;
-  const double t_ramp = 300, rate = 3e-7;
-  auto b = load_text("hubbert_willis", R"(
-name: hubbert_willis
+  const double t_ramp = run.t_ramp, rate = run.rate, cy = run.cy;
+  auto b = load_text(run.name, format(R"(
+name: %s
 dimension: 2
 units: normalised
 particles:
   packing: hex
-  nx: 70
-  ny: 80
+  nx: %d
+  ny: %d
   radius: 0.5
   radius_range: [0.998, 0.998]
-  hole: {centre: [35.25, 34.65], radius: 8}
+  hole: {centre: [%.17g, %.17g], radius: %.17g}
 material:
   density: 1
   modulus: 1
@@ -195,11 +297,11 @@ fluid: {viscosity: 1, density: 1}
 lattice_flow:
   residual_aperture: 0
   wells:
-    - {position: [35.25, 34.65], radius: 8.2, pressure: 0, pressure_rate: 3.0e-7, ramp_start: 300}
-)");
+    - {position: [%.17g, %.17g], radius: %.17g, pressure: 0, pressure_rate: %.17g, ramp_start: %.17g}
+)", run.name, run.nx, run.ny, run.cx, cy, run.R, run.cx, cy, run.R + 0.2, rate, t_ramp));
   Simulation& sim = b->sim;
   const LatticeFlow& lat = *b->lattice;
-  ASSERT_GT(lat.well_pores(0), 20u);  // the hole: a polygon of ~30 wall discs, ~28 triangles
+  ASSERT_GT(lat.well_pores(0), run.min_well_pores);  // the hole: the triangles of its wall discs
   double pb = -1;
   std::size_t first = 0;
   while (sim.time < t_ramp + 2.0 * pb_exact / rate) {
@@ -214,7 +316,7 @@ lattice_flow:
     }
     if (pb > 0) {  // until both wings have grown (5 breaks above and below the hole) or 200 breaks
       int up = 0, down = 0;
-      for (const auto& br : sim.bonds.breaks) (br.position.y > 34.65 ? up : down)++;
+      for (const auto& br : sim.bonds.breaks) (br.position.y > cy ? up : down)++;
       if ((up >= 5 && down >= 5) || sim.bonds.breaks.size() >= first + 200) break;
     }
   }
@@ -224,7 +326,7 @@ lattice_flow:
   // angle in [0, 180) deg; S_H is along y (90 deg). Each wing follows one of
   // the lattice's cleavage directions (60 or 120 deg: the hexagonal lattice
   // has no bond path along y), so single breaks lie up to 30 deg off.
-  std::ofstream csv(test_util::scratch("lattice", "hubbert_willis.csv"));
+  std::ofstream csv(test_util::scratch("lattice", std::string(run.name) + ".csv"));
   csv << "x,y,mode\n";
   double sxx = 0, syy = 0, sxy = 0, mx = 0, my = 0;
   const auto& brs = sim.bonds.breaks;
@@ -237,31 +339,37 @@ lattice_flow:
     sxx += dx * dx;
     syy += dy * dy;
     sxy += dx * dy;
-    csv << br.position.x - 35.25 << ',' << br.position.y - 34.65 << ',' << static_cast<int>(br.mode) << '\n';
-    std::printf("hubbert-willis break at (%.2f, %.2f), mode %d\n", br.position.x, br.position.y,
+    csv << br.position.x - run.cx << ',' << br.position.y - cy << ',' << static_cast<int>(br.mode) << '\n';
+    std::printf("%s break at (%.2f, %.2f), mode %d\n", run.name, br.position.x, br.position.y,
                 static_cast<int>(br.mode));
   }
   double axis = 0.5 * std::atan2(2 * sxy, sxx - syy) * 180 / std::numbers::pi;
   if (axis < 0) axis += 180;
   const double worst_angle = std::abs(axis - 90);
   const double err = pb / pb_exact - 1;
-  std::printf("hubbert-willis p_b = %.5e, 3 S_h - S_H + T = %.5e, error %+.4f; fracture axis %.1f deg (%zu breaks), "
-              "%.1f deg from S_H\n", pb, pb_exact, err, axis, brs.size(), worst_angle);
-  EXPECT_LT(std::abs(err), 0.15);
-  EXPECT_LT(worst_angle, 15.0);
+  std::printf("%s p_b = %.5e at t = %.1f, 3 S_h - S_H + T = %.5e, error %+.4f (tol %.3f); fracture axis %.1f deg "
+              "(%zu breaks), %.1f deg from S_H\n", run.name, pb, t_ramp + pb / rate, pb_exact, err, run.tol, axis,
+              brs.size(), worst_angle);
+  EXPECT_LT(std::abs(err), run.tol);
+  EXPECT_LT(worst_angle, run.tol_deg);
 }
 
-}  // namespace
-}  // namespace hfdem
+// A hole of R = 8 in a 70 x 80 plate (5,368 discs). ~2 min on one core.
+TEST(LatticeVerification, HubbertWillisBreakdown) {
+  hubbert_willis({"hubbert_willis", 70, 80, 35.25, 34.65, 8, 300, 3e-7, 20, 0.15, 15});
+}
 
-namespace hfdem {
-namespace {
-
+// A smaller plate: R = 6 in 52 x 60 (3,000 discs), 200 t0 to settle and a
+// ramp twice as fast (the plate relaxes faster). ~6 s on one core.
+TEST(LatticeVerificationReduced, HubbertWillisBreakdown) {
+  hubbert_willis({"hubbert_willis_reduced", 52, 60, 26.25, 26.0, 6, 200, 6e-7, 12, 0.15, 15});
+}
 // ---------------------------------------------------------------------------
 // Case 21, KGD in the toughness-dominated regime: fluid injected at a rate Q
 // (per unit thickness) into a notch in a bonded plate drives a straight
 // crack; with negligible viscosity the pressure is uniform in the crack and
 //   l(t) = 0.9324 (E' Q t / K')^(2/3),   K' = 4 sqrt(2/pi) K_Ic,
+//   p(t) = 0.1831 (K'^4 / (E' Q t))^(1/3),
 // E' = E (the lattice's in-plane modulus, case 8; the plane-strain
 // E/(1 - nu^2) of the issue written with 2-D constants). This is the volume
 // balance Q t = 2 pi p l^2 / E' with the propagation condition p sqrt(pi l)
@@ -272,24 +380,64 @@ namespace {
 // the first bond breaks, K_Ic = p_c sqrt(pi a0).
 // The plate: a hexagonal lattice (as in the Sneddon test) with bonds of
 // tensile strength 2e-4 E (shear strength high: the crack runs in tension
-// along a row, the lattice direction 0 deg); the notch a0 = 6.75 d; the
-// fluid: viscosity 1e-9 E t0 (pipes of aperture >= 1e-3 d carry Q with a
-// pressure drop along the crack below 1e-3 of p: toughness-dominated; at
-// 1e-6 the well pressure was 10 x p_c, a viscous regime), compressibility 2/E (stored volume c_f V p of the
-// wet pores ~1 % of the crack volume, counted by the balance test of the
-// unit suite), no leak-off (residual aperture 0).
-// Tolerance 10 % on l over at least half a decade of time (the issue's).
-// Expected errors: the crack length is known to half a pore at each tip
-// (+-0.25 d on l >= 7 d: 4 % on l), it grows a bond at a time (steps of
-// 0.5 d), the finite plate (l / b <= 0.34: K up ~4 %, l up ~3 %), and the
-// lattice's K_Ic may depend on the crack length (a size effect the test
-// measures rather than assumes away).
+// along a row, the lattice direction 0 deg); the fluid: viscosity 1e-9 E t0
+// (pipes of aperture >= 1e-3 d carry Q with a pressure drop along the crack
+// below 1e-3 of p: toughness-dominated; at 1e-6 the well pressure was
+// 10 x p_c, a viscous regime), compressibility 2/E (stored volume c_f V p
+// of the wet pores ~1 % of the crack volume, counted by the balance test of
+// the unit suite), no leak-off (residual aperture 0).
+// Length (full plate): tolerance 10 % on l over at least half a decade of
+// time (the issue's). Expected errors: the crack length is known to half a pore at
+// each tip (+-0.25 d on l >= 7 d: 4 % on l), it grows a bond at a time
+// (steps of 0.5 d), the finite plate (l / b <= 0.34: K up ~4 %, l up ~3 %),
+// and the lattice's K_Ic may depend on the crack length (a size effect the
+// test measures rather than assumes away).
+// Pressure: p sqrt(pi l) = K_Ic is the same balance read the other way, so
+// p carries the length's error halved with the opposite sign (p ~ l^(-1/2)
+// at fixed K: -2 .. -4 % here), and the toughness at which the crack runs,
+// K_run = p sqrt(pi l), in place of the notch's K_Ic. K_run is not a closed
+// form: measured, it is +8 % above K_Ic at the first growth and rises to
+// +19 % at l / b = 0.34 (full plate; +7 .. +15 % on the reduced one; the
+// finite plate would lower it, K being up at fixed p). With the length's
+// share that puts p / p_kgd - 1 at +4 .. +19 % (measured +6.1 .. +17.7 %
+// full, +2.0 .. +9.9 % reduced), and the tests assert [0, +25 %] and
+// [-5 %, +20 %]: what they catch is a change of regime (at viscosity 1e-6
+// the pressure is 10 x p_c), a lost or created fluid volume (p l^2 follows
+// Q t), or a pressure-force law off by ~10 %. Compared from the first
+// growth on (l > a0 + 0.5), after the breakdown peak (the notch breaks at
+// p_c, above the p(t) of the closed form there, since it has no notch).
+// Both l and p run above their closed forms, so p l^2 is 10 .. 25 % above
+// what the volume balance with Sneddon's opening allows (the Sneddon test
+// finds the lattice more compliant, not less): a guess, not measured, is
+// that the crack near its tip is narrower than the ellipse (its last broken
+// bonds barely open), so the l counted from broken bonds is longer than the
+// opened one. Open: measure the opening profile of the KGD crack.
+// Issue 11's defects: the fix of defect 4 (a broken bond's pipe opens by the
+// gap gained since it broke, not by its whole gap) lowers each new pipe of
+// the crack by its gap at breaking (0.002 d between these discs of radius
+// 0.499, plus the stretch at failure, ~1.4e-4 d) out of ~0.01 .. 0.03 d:
+// toughness-dominated (viscosity 1e-9), the pipes carry Q with a negligible
+// pressure drop either way, so l and p should move by well under 1 % (the
+// break sequence may shift by a bond, 0.5 d, late in the run). Defects 5
+// (sealed sides here) and 6 (the crack stays joined to the well) do not act.
 // ---------------------------------------------------------------------------
-const char* kPlate = R"(
-name: kgd
+struct KgdRun {
+  const char* name;
+  int nx, ny, row;
+  double a0, xc;   // notch half-length, centre
+  double l_max;    // stop when the crack is this long (l / b <= 0.34)
+  double Q, ramp;  // injection rate; the toughness ramp's dp/dt
+  double min_decades, tol_l;
+  double p_lo, p_hi;  // asserted band of p / p_kgd - 1
+};
+
+std::string kgd_plate(const KgdRun& run) {
+  const double y = between_rows(run.row);
+  return format(R"(
+name: %s
 dimension: 2
 units: normalised
-particles: {packing: hex, nx: 100, ny: 116, radius: 0.5, radius_range: [0.998, 0.998]}
+particles: {packing: hex, nx: %d, ny: %d, radius: 0.5, radius_range: [0.998, 0.998]}
 material:
   density: 1
   modulus: 1
@@ -303,8 +451,9 @@ fractures:
   sets:
     - type: list
       fractures:
-        - {points: [[43.0, 50.296], [56.5, 50.296]]}
-)";
+        - {points: [[%.17g, %.17g], [%.17g, %.17g]]}
+)", run.name, run.nx, run.ny, run.xc - run.a0, y, run.xc + run.a0, y);
+}
 
 // Half-length of the crack: the extent along x of the cut and broken bonds
 // (midpoints every 0.5 d) plus the half pore beyond each end (as for a0).
@@ -321,57 +470,83 @@ double crack_half_length(const BuiltCase& b) {
   return 0.5 * (hi - lo) + 0.25;
 }
 
-TEST(LatticeVerification, KgdToughnessDominatedLength) {
-  const double E = 2 * std::sqrt(3.0) * 1.0 * 1.4 / 3.4;
-  const double a0 = 6.75;
+void kgd(const KgdRun& run) {
+  const double E = kE, a0 = run.a0, y = between_rows(run.row);
   // 1. K_Ic from a slow ramp.
   double Kic = 0;
   {
-    auto b = load_text("kgd_toughness", std::string(kPlate) + R"(
+    auto b = load_text(std::string(run.name) + "_toughness", kgd_plate(run) + format(R"(
 lattice_flow:
   residual_aperture: 0
-  wells: [{position: [49.75, 50.296], pressure: 0, pressure_rate: 3.0e-8}]
-)");
+  wells: [{position: [%.17g, %.17g], pressure: 0, pressure_rate: %.17g}]
+)", run.xc, y, run.ramp));
     ASSERT_NEAR(crack_half_length(*b), a0, 1e-9);
     while (b->sim.bonds.breaks.empty() && b->sim.time < 2e4) b->sim.step();
     ASSERT_FALSE(b->sim.bonds.breaks.empty()) << "the notch never grew";
     const double pc = b->lattice->well_pressure(0);
     Kic = pc * std::sqrt(std::numbers::pi * a0);
-    std::printf("kgd toughness: p_c = %.5e at t = %.1f, K_Ic = %.5e\n", pc, b->sim.time, Kic);
+    std::printf("%s toughness: p_c = %.5e at t = %.1f, K_Ic = %.5e\n", run.name, pc, b->sim.time, Kic);
   }
   // 2. Injection at a constant rate.
-  const double Q = 2e-5;
+  const double Q = run.Q;
   const double Kp = 4 * std::sqrt(2 / std::numbers::pi) * Kic;
-  auto b = load_text("kgd", std::string(kPlate) + R"(
+  auto b = load_text(run.name, kgd_plate(run) + format(R"(
 lattice_flow:
   residual_aperture: 0
   compressibility: 2
-  wells: [{position: [49.75, 50.296], rate: 2.0e-5}]
-)");
-  std::ofstream csv(test_util::scratch("lattice", "kgd_length.csv"));
+  wells: [{position: [%.17g, %.17g], rate: %.17g}]
+)", run.xc, y, Q));
+  std::ofstream csv(test_util::scratch("lattice", std::string(run.name) + "_length.csv"));
   csv << "t,l,l_kgd,p,p_kgd\n";
-  double t_first = -1, t_last = -1, worst = 0;
+  double t_first = -1, t_last = -1, worst = 0, p_lo = 1e300, p_hi = -1e300;
   int n = 0;
   while (b->sim.time < 6000) {
     for (int s = 0; s < 50; ++s) b->sim.step();
-    const double t = b->sim.time, l = crack_half_length(*b);
+    const double t = b->sim.time, l = crack_half_length(*b), p = b->lattice->well_pressure(0);
     const double l_kgd = 0.9324 * std::pow(E * Q * t / Kp, 2.0 / 3.0);
     const double p_kgd = 0.1831 * std::cbrt(std::pow(Kp, 4) / (E * Q * t));
-    csv << t << ',' << l << ',' << l_kgd << ',' << b->lattice->well_pressure(0) << ',' << p_kgd << '\n';
+    csv << t << ',' << l << ',' << l_kgd << ',' << p << ',' << p_kgd << '\n';
     if (l > a0 + 0.5) {  // the crack has grown: compare
       if (t_first < 0) t_first = t;
       t_last = t;
       worst = std::max(worst, std::abs(l / l_kgd - 1));
-      if (++n % 20 == 0) std::printf("kgd t = %7.1f l = %6.2f l_kgd = %6.2f  p = %.4e\n", t, l, l_kgd,
-                                      b->lattice->well_pressure(0));
+      p_lo = std::min(p_lo, p / p_kgd - 1);
+      p_hi = std::max(p_hi, p / p_kgd - 1);
+      if (++n % 20 == 0)
+        std::printf("%s t = %7.1f l = %6.2f l_kgd = %6.2f  p = %.4e p_kgd = %.4e (%+.3f)\n", run.name, t, l, l_kgd, p,
+                    p_kgd, p / p_kgd - 1);
     }
-    if (l > 17) break;
+    if (l > run.l_max) break;
   }
   ASSERT_GT(t_first, 0) << "the crack never grew";
-  std::printf("kgd: compared over t = %.1f .. %.1f (%.2f decades), worst |l / l_kgd - 1| = %.4f\n", t_first,
-              t_last, std::log10(t_last / t_first), worst);
-  EXPECT_GE(std::log10(t_last / t_first), 0.5);
-  EXPECT_LT(worst, 0.10);
+  std::printf("%s: %lld steps, dt %.4g\n", run.name, static_cast<long long>(b->sim.step_count), b->sim.time / static_cast<double>(b->sim.step_count));
+  std::printf("%s: compared over t = %.1f .. %.1f (%.2f decades), worst |l / l_kgd - 1| = %.4f (tol %.3f); "
+              "p / p_kgd - 1 in %+.4f .. %+.4f (asserted %+.3f .. %+.3f)\n", run.name, t_first, t_last,
+              std::log10(t_last / t_first), worst, run.tol_l, p_lo, p_hi, run.p_lo, run.p_hi);
+  EXPECT_GE(std::log10(t_last / t_first), run.min_decades);
+  EXPECT_LT(worst, run.tol_l);
+  EXPECT_GE(p_lo, run.p_lo);
+  EXPECT_LE(p_hi, run.p_hi);
+}
+
+// The 100 x 116 plate (11,600 discs, b = 50), a0 = 6.75, to l = 17 (l / b =
+// 0.34), 14,550 steps of injection. Measured: l from 7.5 to 17 over 0.55
+// decades, worst +7.2 %; p +6.1 .. +17.7 %. ~3 min on one core.
+TEST(LatticeVerification, KgdToughnessDominatedLength) {
+  kgd({"kgd", 100, 116, 57, 6.75, 49.75, 17, 2e-5, 3e-8, 0.5, 0.10, 0.0, 0.25});
+}
+
+// A 60 x 70 plate (4,200 discs, b = 30), a0 = 4.25, to l = 10 (l / b =
+// 0.34), Q = 3e-5 and a toughness ramp of 2.5e-7 (p_c moves by 0.34 % from
+// 1e-7: quasi-static), 2,000 + 4,250 steps. The length is known to +-0.25
+// on l >= 4.75 (+-5 %), it grows in steps of 0.5 d (10 % of l at the
+// start), the finite plate adds ~3 %, and K_Ic comes from a notch of 4.25 d:
+// tolerance 15 % on l, over 0.4 decades (what l / b <= 0.34 leaves from
+// a0 = 4.25; a notch of 3.25 on a 50 x 58 plate gave +18 %: too coarse).
+// Measured: l from 5.0 to 10.25 over 0.45 decades, worst +12.5 %; p +2.0 ..
+// +9.9 %. ~15 s on one core.
+TEST(LatticeVerificationReduced, KgdToughnessDominatedLength) {
+  kgd({"kgd_reduced", 60, 70, 34, 4.25, 30.25, 10, 3e-5, 2.5e-7, 0.4, 0.15, -0.05, 0.20});
 }
 
 }  // namespace
