@@ -14,5 +14,9 @@ target_compile_definitions(test_lattice_verification PRIVATE HFDEM_BINARY_DIR="$
 target_include_directories(test_lattice_verification PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 gtest_discover_tests(test_lattice_verification TEST_FILTER "LatticeVerification.*"
                      PROPERTIES LABELS long TIMEOUT 3600 DISCOVERY_TIMEOUT 60)
+# One OpenMP thread each: ctest runs two tests at a time on two cores, and
+# two OpenMP threads per test there (their barriers every step) made the
+# reduced runs 5-8 x slower on a loaded machine; on one thread each takes
+# 6-15 s of CPU (docs/verification.md section C).
 gtest_discover_tests(test_lattice_verification TEST_FILTER "LatticeVerificationReduced.*"
-                     PROPERTIES LABELS verification TIMEOUT 300 DISCOVERY_TIMEOUT 60)
+                     PROPERTIES LABELS verification TIMEOUT 600 ENVIRONMENT OMP_NUM_THREADS=1 DISCOVERY_TIMEOUT 60)
