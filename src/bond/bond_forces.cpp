@@ -34,6 +34,7 @@ std::size_t bond_kernel(Bonds& b, const Particles& p, double dt, BondForces& out
   Vec3* __restrict mi = out.moment_i.data();
   Vec3* __restrict mj = out.moment_j.data();
   std::uint8_t* __restrict breaking = out.breaking.data();
+  const bool three = p.dim == Dim::three;
   std::size_t nbreak = 0;
   for (std::ptrdiff_t kk = begin; kk < end; ++kk) {
     const std::size_t k = static_cast<std::size_t>(kk);
@@ -45,7 +46,8 @@ std::size_t bond_kernel(Bonds& b, const Particles& p, double dt, BondForces& out
     Vec3 dtheta = (w[j] - w[i]) * dt;
     ParallelBondLaw law{kn[k], ks[k]};
     const bool strain = lim[k].criterion == BreakCriterion::strain;
-    BondState s = law.evaluate(state[k], sec[k], g.n, g.dist, L0[k], dus, dtheta, strain);
+    const PlaneTurn turn = plane_turn(three, state[k].n, g.n, w[i], w[j], dt);
+    BondState s = law.evaluate(state[k], sec[k], turn, g.dist, L0[k], dus, dtheta, strain);
     BondStatus st = check_failure(s, sec[k], lim[k], g.dist, L0[k]);
     state[k] = s;
     if (st != BondStatus::intact) {

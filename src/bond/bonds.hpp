@@ -1,5 +1,7 @@
 #pragma once
-// Bonds as a struct of arrays. A bond joins particle indices i < j; it is
+// Bonds as a struct of arrays. A bond joins particle indices i and j (i < j
+// when it is formed; a later change of memory order keeps the pair's
+// orientation, which its state refers to, so i > j is possible); it is
 // formed once at set-up and, once broken, never heals (the pair is left to
 // the contact law). Breaks are recorded as events.
 #include <cstdint>

@@ -16,6 +16,7 @@
 #include <cmath>
 #include <cstdint>
 
+#include "contact/pair_kinematics.hpp"
 #include "core/vec.hpp"
 
 namespace hfdem {
@@ -29,6 +30,9 @@ struct BondState {
   double mn = 0;  // twisting moment on j about n
   Vec3 ms;        // bending moment on j
   Vec3 us;        // accumulated shear displacement of j relative to i
+  Vec3 n;         // unit normal (i to j) at the last evaluation, 0 before the
+                  // first: the history vectors fs, ms, us lie in the plane
+                  // normal to it, and PlaneTurn carries them on from there
 };
 
 struct BondSection {
@@ -38,33 +42,28 @@ struct BondSection {
 struct ParallelBondLaw {
   double kn = 0, ks = 0;  // stiffness per unit area
 
-  // Updates the state for the current geometry: n unit normal, dist centre
-  // distance, L0 length at formation, dus shear displacement increment,
-  // dtheta relative rotation increment (of j relative to i). 2-D passes
-  // J = 0, which drops the twist.
+  // Updates the state for the current geometry: turn carries the history
+  // from the last evaluation's contact plane into the current one (its n is
+  // the current unit normal, plane_turn in pair_kinematics.hpp), dist the
+  // centre distance, L0 the length at formation, dus the shear displacement
+  // increment, dtheta the relative rotation increment (of j relative to i).
+  // 2-D passes J = 0, which drops the twist.
   // with_us: carry the accumulated shear displacement us as well (only the
   // strain criterion reads it; under the strength criterion it keeps its
-  // previous value, which saves a rotation: 1 division, 1 square root).
-  BondState evaluate(const BondState& prev, const BondSection& s, const Vec3& n, double dist, double L0,
+  // previous value, which saves a rotation).
+  BondState evaluate(const BondState& prev, const BondSection& s, const PlaneTurn& turn, double dist, double L0,
                      const Vec3& dus, const Vec3& dtheta, bool with_us = true) const {
+    const Vec3& n = turn.n;
     BondState b;
     b.fn = kn * s.A * (L0 - dist);
-    b.us = with_us ? rotate_into_plane(prev.us, n) + dus : prev.us;
-    b.fs = rotate_into_plane(prev.fs, n) - dus * (ks * s.A);
+    b.us = with_us ? turn.apply(prev.us) + dus : prev.us;
+    b.fs = turn.apply(prev.fs) - dus * (ks * s.A);
     double dtn = dot(dtheta, n);
     b.mn = prev.mn - ks * s.J * dtn;
     Vec3 dts = dtheta - n * dtn;
-    b.ms = rotate_into_plane(prev.ms, n) - dts * (kn * s.I);
+    b.ms = turn.apply(prev.ms) - dts * (kn * s.I);
+    b.n = n;
     return b;
-  }
-
- private:
-  static Vec3 rotate_into_plane(const Vec3& v, const Vec3& n) {
-    double l2 = dot(v, v);
-    if (l2 == 0) return v;
-    Vec3 t = v - n * dot(v, n);
-    double t2 = dot(t, t);
-    return t2 > 0 ? t * std::sqrt(l2 / t2) : Vec3{};
   }
 };
 

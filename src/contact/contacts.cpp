@@ -18,19 +18,42 @@ LinearContact make_contact_law(const Particles& p, std::size_t i, std::size_t j,
 }
 
 namespace {
-std::uint64_t key(std::int64_t a, std::int64_t b) {
-  return (static_cast<std::uint64_t>(a) << 32) ^ static_cast<std::uint64_t>(b);
-}
+// The history of a pair, keyed by its ids with the smaller first and
+// oriented from the smaller id to the larger: the shear force on the
+// particle of larger id, and the normal pointing to it. A pair stored the
+// other way round in memory (i of larger id) has the negatives of both.
+struct PairKey {
+  std::int64_t lo, hi;
+  bool operator==(const PairKey&) const = default;
+};
+struct PairKeyHash {
+  std::size_t operator()(const PairKey& k) const {
+    std::uint64_t h = static_cast<std::uint64_t>(k.lo) * 0x9E3779B97F4A7C15ull;
+    h ^= static_cast<std::uint64_t>(k.hi) + 0x7F4A7C159E3779B9ull + (h << 6) + (h >> 2);
+    return static_cast<std::size_t>(h);
+  }
+};
+struct History {
+  Vec3 fs, normal;
+};
 }  // namespace
 
 void Contacts::rebuild(const Particles& p, NeighborSearch& ns, const ContactParams& cp) {
-  std::unordered_map<std::uint64_t, Vec3> history;
-  for (std::size_t k = 0; k < size(); ++k)
-    if (fs[k] != Vec3{}) history[key(p.id[pairs.i[k]], p.id[pairs.j[k]])] = fs[k];
+  std::unordered_map<PairKey, History, PairKeyHash> history;
+  if (normal.size() != size()) normal.assign(size(), {});
+  for (std::size_t k = 0; k < size(); ++k) {
+    if (fs[k] == Vec3{}) continue;
+    const std::int64_t a = p.id[pairs.i[k]], b = p.id[pairs.j[k]];
+    if (a < b)
+      history[{a, b}] = {fs[k], normal[k]};
+    else
+      history[{b, a}] = {-fs[k], -normal[k]};
+  }
   ns.build(p, pairs);
   const std::size_t n = size();
   law.resize(n);
   fs.assign(n, {});
+  normal.assign(n, {});
   fn.assign(n, 0);
   force_j.assign(n, {});
   moment_i.assign(n, {});
@@ -39,8 +62,12 @@ void Contacts::rebuild(const Particles& p, NeighborSearch& ns, const ContactPara
   for (std::size_t k = 0; k < n; ++k) {
     law[k] = make_contact_law(p, pairs.i[k], pairs.j[k], cp);
     if (!history.empty()) {
-      auto it = history.find(key(p.id[pairs.i[k]], p.id[pairs.j[k]]));
-      if (it != history.end()) fs[k] = it->second;
+      const std::int64_t a = p.id[pairs.i[k]], b = p.id[pairs.j[k]];
+      auto it = history.find(a < b ? PairKey{a, b} : PairKey{b, a});
+      if (it != history.end()) {
+        fs[k] = a < b ? it->second.fs : -it->second.fs;
+        normal[k] = a < b ? it->second.normal : -it->second.normal;
+      }
     }
   }
   incidence.build(p.size(), pairs.i, pairs.j, p.id);
@@ -48,11 +75,14 @@ void Contacts::rebuild(const Particles& p, NeighborSearch& ns, const ContactPara
 
 void Contacts::compute(const Particles& p, double dt) {
   if (touching.size() != size()) touching.assign(size(), 1);  // after a restore: sized once
+  if (normal.size() != size()) normal.assign(size(), {});
+  const bool three = p.dim == Dim::three;
   for_each_range(static_cast<std::ptrdiff_t>(size()), [&](std::ptrdiff_t begin, std::ptrdiff_t end) {
     const std::uint32_t* __restrict pi = pairs.i.data();
     const std::uint32_t* __restrict pj = pairs.j.data();
     const LinearContact* __restrict lw = law.data();
     Vec3* __restrict fs_ = fs.data();
+    Vec3* __restrict nrm = normal.data();
     double* __restrict fn_ = fn.data();
     Vec3* __restrict fj = force_j.data();
     Vec3* __restrict mi = moment_i.data();
@@ -72,7 +102,7 @@ void Contacts::compute(const Particles& p, double dt) {
       const double rsum = rad[i] + rad[j];
       if (norm2(x[j] - x[i]) > rsum * rsum * (1 + 1e-12)) {
         touch[k] = 0;
-        fs_[k] = {};
+        fs_[k] = nrm[k] = {};
         fn_[k] = 0;
         fj[k] = mi[k] = mj[k] = {};
         continue;
@@ -80,7 +110,7 @@ void Contacts::compute(const Particles& p, double dt) {
       PairGeometry g = pair_geometry(x[i], x[j], rad[i], rad[j]);
       if (g.overlap <= 0) {
         touch[k] = 0;
-        fs_[k] = {};
+        fs_[k] = nrm[k] = {};
         fn_[k] = 0;
         fj[k] = mi[k] = mj[k] = {};
         continue;
@@ -88,8 +118,10 @@ void Contacts::compute(const Particles& p, double dt) {
       touch[k] = 1;
       Vec3 vc = contact_velocity(g, v[i], w[i], v[j], w[j]);
       Vec3 dus = tangential(vc, g.n) * dt;
-      ContactForce c = lw[k].evaluate(g.overlap, rotate_into_plane(fs_[k], g.n), dus);
+      const PlaneTurn turn = plane_turn(three, nrm[k], g.n, w[i], w[j], dt);
+      ContactForce c = lw[k].evaluate(g.overlap, turn.apply(fs_[k]), dus);
       fs_[k] = c.fs;
+      nrm[k] = g.n;
       fn_[k] = c.fn;
       Vec3 F = g.n * c.fn + c.fs;  // on j
       fj[k] = F;

@@ -1,7 +1,10 @@
 #pragma once
 // The contact list: every neighbour pair with its law parameters and the
 // shear-force history that the incremental law carries across steps. The
-// history survives neighbour-list rebuilds (matched by stable particle ids).
+// history survives neighbour-list rebuilds, and so a change of the
+// particles' memory order: it is matched by the pair of stable particle ids
+// (smaller id first), and its vectors are kept oriented from the smaller id
+// to the larger, whatever the order of the pair in memory.
 #include <vector>
 
 #include "contact/linear_contact.hpp"
@@ -18,6 +21,7 @@ struct Contacts {
   PairIndex pairs;
   std::vector<LinearContact> law;  // per pair
   std::vector<Vec3> fs;            // shear force on j (history)
+  std::vector<Vec3> normal;        // unit normal i -> j at the last compute (history; 0: apart)
   std::vector<double> fn;          // normal force this step (0 when apart)
   std::vector<Vec3> force_j, moment_i, moment_j;  // this step
   // 1 where the pair overlapped in the last compute (its results may be

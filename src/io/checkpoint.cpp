@@ -34,7 +34,7 @@ constexpr bool kPacked<Vec3> = sizeof(Vec3) == 3 * sizeof(double);
 template <>
 constexpr bool kPacked<BondSection> = sizeof(BondSection) == 4 * sizeof(double);
 template <>
-constexpr bool kPacked<BondState> = sizeof(BondState) == 11 * sizeof(double);
+constexpr bool kPacked<BondState> = sizeof(BondState) == 14 * sizeof(double);
 template <>
 constexpr bool kPacked<LinearContact> = sizeof(LinearContact) == 3 * sizeof(double);
 template <>
@@ -332,6 +332,7 @@ std::string encode_checkpoint(const CaseIdentity& id, const Simulation& sim, con
     o.vec(c.pairs.j);
     o.vec(c.law);
     o.vec(c.fs);
+    o.vec(c.normal);
     o.vec(c.fn);
     o.vec(c.force_j);
     o.vec(c.moment_i);
@@ -496,6 +497,8 @@ CheckpointState decode_checkpoint(const std::string& bytes, const std::string& n
     need_size(in, c.law.size(), n, "contact laws");
     c.fs = in.vec<Vec3>();
     need_size(in, c.fs.size(), n, "contact history");
+    c.normal = in.vec<Vec3>();
+    need_size(in, c.normal.size(), n, "contact history");
     c.fn = in.vec<double>();
     need_size(in, c.fn.size(), n, "contact forces");
     for (auto* v : {&c.force_j, &c.moment_i, &c.moment_j}) {
@@ -634,6 +637,7 @@ void apply_checkpoint(CheckpointState&& ck, Simulation& sim, LoadingTest* test, 
   c.pairs = std::move(ck.contacts.pairs);
   c.law = std::move(ck.contacts.law);
   c.fs = std::move(ck.contacts.fs);
+  c.normal = std::move(ck.contacts.normal);
   c.fn = std::move(ck.contacts.fn);
   c.force_j = std::move(ck.contacts.force_j);
   c.moment_i = std::move(ck.contacts.moment_i);

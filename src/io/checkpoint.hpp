@@ -16,7 +16,7 @@
 
 namespace hfdem {
 
-inline constexpr std::uint32_t kCheckpointVersion = 1;
+inline constexpr std::uint32_t kCheckpointVersion = 2;  // 2: bond and contact history keep their normal
 
 // 64-bit FNV-1a.
 std::uint64_t fnv1a64(const void* data, std::size_t n, std::uint64_t h = 14695981039346656037ull);

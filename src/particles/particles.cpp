@@ -29,6 +29,22 @@ std::size_t Particles::add(std::int64_t pid, const Vec3& pos, double r, double r
   return id.size() - 1;
 }
 
+namespace {
+template <class T>
+void permute_vector(std::vector<T>& v, const std::vector<std::size_t>& order) {
+  std::vector<T> out(order.size());
+  for (std::size_t k = 0; k < order.size(); ++k) out[k] = v[order[k]];
+  v = std::move(out);
+}
+}  // namespace
+
+void Particles::permute(const std::vector<std::size_t>& order) {
+  permute_vector(id, order);
+  for (auto* vec : {&x, &v, &a, &w, &alpha, &f, &m, &f_ext, &x0}) permute_vector(*vec, order);
+  for (auto* vec : {&radius, &mass, &inertia, &modulus, &friction}) permute_vector(*vec, order);
+  permute_vector(fixed, order);
+}
+
 void Particles::set_radius(std::size_t i, double r, double rho) {
   radius[i] = r;
   mass[i] = particle_mass(dim, r, rho);

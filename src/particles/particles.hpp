@@ -27,6 +27,9 @@ struct Particles {
   std::size_t size() const { return id.size(); }
   // Adds a particle of density rho (per unit thickness in 2-D) and returns its index.
   std::size_t add(std::int64_t pid, const Vec3& pos, double r, double rho, double E, double mu);
+  // Stores the particles in another memory order: the particle at index
+  // order[k] moves to index k (order is a permutation of 0..size()-1).
+  void permute(const std::vector<std::size_t>& order);
   // Recomputes mass and inertia of particle i for a new radius.
   void set_radius(std::size_t i, double r, double rho);
   Vec3 displacement(std::size_t i) const { return x[i] - x0[i]; }

@@ -3,6 +3,7 @@
 #include "core/parallel.hpp"
 #include <cmath>
 #include <cstdio>
+#include <stdexcept>
 
 #include "core/error.hpp"
 
@@ -143,6 +144,32 @@ void Simulation::step() {
                               : "non-finite position or velocity (NaN); the time step is likely unstable "
                                 "for the stiffness, or an input is not finite");
   }
+}
+
+void Simulation::reorder(const std::vector<std::size_t>& order) {
+  if (hook != nullptr) throw std::logic_error("Simulation::reorder: a coupling hook is set");
+  const std::size_t n = particles.size();
+  if (order.size() != n) throw std::logic_error("Simulation::reorder: the order does not name every particle");
+  std::vector<std::uint32_t> new_index(n, UINT32_MAX);
+  for (std::size_t k = 0; k < n; ++k) {
+    if (order[k] >= n || new_index[order[k]] != UINT32_MAX)
+      throw std::logic_error("Simulation::reorder: the order is not a permutation");
+    new_index[order[k]] = static_cast<std::uint32_t>(k);
+  }
+  // The contact pairs are renumbered in their old orientation (which their
+  // history vectors refer to); rebuild() then carries the history over to
+  // the new list by ids.
+  for (auto* v : {&contacts.pairs.i, &contacts.pairs.j, &bonds.i, &bonds.j, &tractions.particle})
+    for (auto& q : *v) q = new_index[q];
+  particles.permute(order);
+  std::vector<Vec3> xb = neighbors.positions_at_build();
+  if (xb.size() == n) {
+    std::vector<Vec3> moved(n);
+    for (std::size_t k = 0; k < n; ++k) moved[k] = xb[order[k]];
+    neighbors.restore(std::move(moved), neighbors.builds());
+  }
+  contacts.rebuild(particles, neighbors, contact_params);
+  bond_forces.resize(bonds, particles);
 }
 
 double Simulation::elastic_energy() const {

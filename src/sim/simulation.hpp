@@ -85,6 +85,16 @@ class Simulation {
   TimeStepEstimate critical_timestep() const;
   void step();
   void run(std::int64_t steps);
+  // Stores the particles in another memory order mid-run, as a sort for
+  // locality or a move between subdomains would: the particle at index
+  // order[k] moves to index k. Bonds and boundary tractions follow their
+  // particles (a bond keeps its state and its orientation by ids), and the
+  // contact list is rebuilt, its shear history matched by the particles'
+  // ids. The run then goes on bit for bit as it would have
+  // (Invariance.ReorderMidRunKeepsTheTrajectory). A coupling hook keeps
+  // per-index data of its own: refused (std::logic_error) while one is set.
+  // An EnergyMonitor's prepare() must be called again after it.
+  void reorder(const std::vector<std::size_t>& order);
   // Removes all interactions' stale results (after a change of bonds).
   void refresh_bond_lists() { bond_forces.resize(bonds, particles); }
   // Elastic energy held by the contacts, intact bonds and walls of the

@@ -5,3 +5,4 @@ hfdem_test(test_verification_dynamics verification hfdem_lib test_verification_d
 hfdem_test(test_verification_bonds verification hfdem_lib test_verification_bonds.cpp)
 hfdem_test(test_verification_assemblies verification hfdem_lib test_verification_assemblies.cpp)
 hfdem_test(test_verification_invariance verification hfdem_lib test_verification_invariance.cpp)
+hfdem_test(test_verification_objectivity verification hfdem_lib test_verification_objectivity.cpp)

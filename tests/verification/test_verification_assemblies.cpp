@@ -166,17 +166,29 @@ TEST_P(HexLatticeElasticity, YoungPoissonShearModulus) {
   const double eps = 1e-4;
   const std::string tag = "hex kappa_b=" + std::to_string(lc.kappa_b).substr(0, 3) + " ";
   const double tol = 5e-3;
+  // The derived bound: the errors listed above are O(eps) = 1e-4 (geometric
+  // nonlinearity, reference area) and < 1e-5 (relaxation), so E and nu stay
+  // within 5e-4 (measured +1.0e-4 .. +1.9e-4 and -1.3e-4 .. -2.2e-4); the
+  // simple shear has no first-order nonlinearity (the bond stretches are
+  // odd in gamma and cancel over the lattice): G within 1e-5 (measured
+  // <= 2.7e-9). Both asserted beside the case's 0.5 %.
+  const double bound = 5e-4, bound_g = 1e-5;
   for (int dir = 0; dir < 2; ++dir) {  // uniaxial strain along x, then along y (tension)
     LatticeResult r = dir == 0 ? strain_hex_lattice(eps, 0, 0, 0, lc.Eb, lc.lam, lc.kappa_b)
                                : strain_hex_lattice(0, 0, 0, eps, lc.Eb, lc.lam, lc.kappa_b);
     const double s_axial = dir == 0 ? r.sxx : r.syy, s_lat = dir == 0 ? r.syy : r.sxx;
     const double nu_m = s_lat / s_axial, E_m = s_axial * (1 - nu_m * nu_m) / eps;
     const std::string d = dir == 0 ? "(x) " : "(y) ";
-    EXPECT_LT(std::abs(report(tag + d + "E_2D", E_m, E, tol)), tol);
+    const double e_E = report(tag + d + "E_2D", E_m, E, tol);
+    EXPECT_LT(std::abs(e_E), tol);
+    EXPECT_LT(std::abs(e_E), bound) << "beyond the derived bound";
     if (nu != 0) {
-      EXPECT_LT(std::abs(report(tag + d + "nu", nu_m, nu, tol)), tol);
+      const double e_nu = report(tag + d + "nu", nu_m, nu, tol);
+      EXPECT_LT(std::abs(e_nu), tol);
+      EXPECT_LT(std::abs(e_nu), bound) << "beyond the derived bound";
     } else {  // K_s = K_n: nu = 0; compared absolutely, on the scale 1/3 of the K_s = 0 case
       EXPECT_LT(std::abs(report_value(tag + d + "nu (closed form 0)", nu_m, tol / 3)), tol / 3);
+      EXPECT_LT(std::abs(nu_m), bound / 3) << "beyond the derived bound";
     }
     EXPECT_LT(std::abs(r.sxy), 1e-6 * std::abs(s_axial));
     EXPECT_EQ(r.contacts, 0u) << "a contact spring engaged";
@@ -185,7 +197,9 @@ TEST_P(HexLatticeElasticity, YoungPoissonShearModulus) {
   }
   {  // simple shear u_x = gamma y: sigma_xy = G gamma (isotropy of the lattice)
     LatticeResult r = strain_hex_lattice(0, eps, 0, 0, lc.Eb, lc.lam, lc.kappa_b);
-    EXPECT_LT(std::abs(report(tag + "simple shear G", r.sxy / eps, G, tol)), tol);
+    const double e_G = report(tag + "simple shear G", r.sxy / eps, G, tol);
+    EXPECT_LT(std::abs(e_G), tol);
+    EXPECT_LT(std::abs(e_G), bound_g) << "beyond the derived bound";
     EXPECT_LT(std::abs(r.sxy - r.syx), 1e-3 * std::abs(r.sxy)) << "stress not symmetric";
     EXPECT_EQ(r.contacts, 0u) << "a contact spring engaged";
     EXPECT_LT(report_value(tag + "shear: interior deviation /(gamma L)", r.max_dev, 1e-3), 1e-3);
@@ -220,8 +234,11 @@ INSTANTIATE_TEST_SUITE_P(Cases, HexLatticeElasticity,
 // holds for this law. Small N makes both corrections visible: for N = 2,
 // 1/(4N^2) = 6 % and the shear term is 5-8 % of the total, so dropping either
 // fails the 1 % tolerance of the case. Errors left: geometric nonlinearity
-// (deflection/length ~ 1e-4) and the residual of the damped relaxation,
-// which the run drives below 1e-7 of the deflection. The chain has a gap
+// (rotations theta ~ 1e-4: the small-rotation forms above are wrong by
+// O(theta^2) ~ 1e-8 relative) and the residual of the damped relaxation,
+// which the run drives below 1e-7 of the deflection per 2000 steps. So
+// the tip deflection is asserted within 1e-6 (measured <= 2.8e-8) besides
+// the case's 1 %. The chain has a gap
 // (R = 0.45 L), so no contact springs act; the bond's contact point is
 // still the midpoint (equal radii).
 // ---------------------------------------------------------------------------
@@ -274,7 +291,9 @@ TEST_P(Cantilever, TipDeflectionMatchesDiscreteEulerBernoulliPlusShear) {
   ASSERT_LE(change, 1e-7) << "not static after " << steps << " steps";
   std::printf("[verification] %s shear term / total = %.4f, 1/(4N^2) = %.4f\n", tag.c_str(), shear / delta,
               1.0 / (4.0 * N * N));
-  EXPECT_LT(std::abs(report(tag + "tip deflection", s.particles.x[tip].y, delta, 1e-2)), 1e-2);
+  const double e_tip = report(tag + "tip deflection", s.particles.x[tip].y, delta, 1e-2);
+  EXPECT_LT(std::abs(e_tip), 1e-2);
+  EXPECT_LT(std::abs(e_tip), 1e-6) << "beyond the derived bound";
   // The statics behind the derivation: each bond carries the shear force P
   // and the moment P L (N - k + 1/2) (static to 1e-7; 1e-4 allows for the
   // geometric nonlinearity of the rotated bonds).

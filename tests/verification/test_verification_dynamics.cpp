@@ -320,7 +320,11 @@ TEST(CriticalTimeStep, EstimateBelowChainLimitBySqrt2) {
   // listed, rotation not limiting): round-off only.
   EXPECT_LT(std::abs(report("chain dt_crit estimate = sqrt(m/(2k))", est, std::sqrt(m / (2 * k)), 1e-12)), 1e-12);
   EXPECT_LT(est, dt_lim);
-  report("chain dt_lim / dt_crit", dt_lim / est, std::sqrt(2.0) / std::sin((n - 1) * pi / (2.0 * n)), 1e-12);
+  // The ratio of the exact limit to the estimate, a closed form too
+  // (sqrt 2 / sin(49 pi/100)): round-off only.
+  EXPECT_LT(std::abs(report("chain dt_lim / dt_crit", dt_lim / est, std::sqrt(2.0) / std::sin((n - 1) * pi / (2.0 * n)),
+                            1e-12)),
+            1e-12);
   // The automatic step of a set-up (safety 0.8) on the same kind of chain.
   CaseConfig c;
   c.packing.nx = n;
@@ -461,8 +465,18 @@ TEST_P(SlidingToRolling, RollingTimeAndFinalSpeed) {
   }
   ASSERT_GT(t_roll, 0) << "the ball never stopped slipping";
   const std::string tag = std::string(dim == Dim::two ? "disc" : "sphere") + " mu=" + std::to_string(fc.mu).substr(0, 3);
-  EXPECT_LT(std::abs(report(tag + " rolling starts t*", t_roll, t_star, 2e-2)), 2e-2);
-  EXPECT_LT(std::abs(report(tag + " final speed", vsum / static_cast<double>(nsum), v_final, 1e-2)), 1e-2);
+  // The case's tolerances (2 %, 1 %), and the bounds the list above
+  // derives: each deviation of t* is ~1e-4 (overlap lever delta/R, the
+  // first half-kick dt/(2 t*), Verlet (omega_t dt)^2/4 = 1e-4), so their sum
+  // stays below 5e-4 (measured +0.9e-4 .. +1.4e-4); the final speed shares
+  // the same ~1e-4 errors and the averaged ringing (< 1e-4): below 3e-4
+  // (measured -1.9e-5 .. -4.2e-5).
+  const double e_t = report(tag + " rolling starts t*", t_roll, t_star, 2e-2);
+  const double e_v = report(tag + " final speed", vsum / static_cast<double>(nsum), v_final, 1e-2);
+  EXPECT_LT(std::abs(e_t), 2e-2);
+  EXPECT_LT(std::abs(e_v), 1e-2);
+  EXPECT_LT(std::abs(e_t), 5e-4) << "beyond the derived bound";
+  EXPECT_LT(std::abs(e_v), 3e-4) << "beyond the derived bound";
   // Rolling without slip afterwards: the mean slip over the window is
   // ringing only, far below the speed.
   EXPECT_LT(std::abs(slip()), 0.02 * v_final);
@@ -534,7 +548,15 @@ TEST(LocalDamping, OscillatorAmplitudeRatioAndHalfPeriod) {
     const std::string tag = "alpha=" + std::to_string(alpha).substr(0, 3);
     const double ratio = std::sqrt((1 - alpha) / (1 + alpha));
     const double half = pi / (2 * omega) * (1 / std::sqrt(1 - alpha) + 1 / std::sqrt(1 + alpha));
-    EXPECT_LT(std::abs(report(tag + " first amplitude", amp[0], v0 / (omega * std::sqrt(1 + alpha)), 5e-3)), 5e-3);
+    // First amplitude: Verlet started at x = 0 with v0 follows
+    // x_n = A sin(n theta), cos theta = 1 - h^2/2, h = omega sqrt(1+alpha) dt,
+    // A = v0 dt/sin(theta) = v0/(omega sqrt(1+alpha)) (1 + h^2/8 + ...), and
+    // the largest sample is within h^2/8 below the peak: |error| <= h^2/8
+    // (5.2e-7 at alpha = 0.7). Asserted: the case's 0.5 % and twice h^2/8.
+    const double h1 = omega * std::sqrt(1 + alpha) * s.integrator.dt;
+    const double e_amp = report(tag + " first amplitude", amp[0], v0 / (omega * std::sqrt(1 + alpha)), 5e-3);
+    EXPECT_LT(std::abs(e_amp), 5e-3);
+    EXPECT_LT(std::abs(e_amp), 2 * h1 * h1 / 8) << "beyond the derived bound h^2/8";
     for (std::size_t q = 0; q + 1 < 5; ++q) {
       // second order: 1e-5 covers alpha (omega dt)^2 and the peak sampling
       EXPECT_LT(std::abs(report(tag + " A" + std::to_string(q + 1) + "/A" + std::to_string(q), amp[q + 1] / amp[q],

@@ -189,8 +189,20 @@ TEST(Invariance, MomentumConservedWithoutWalls) {
     }
     s.run(2000);
     const std::string tag = dim == Dim::two ? "2-D " : "3-D ";
-    report_value(tag + "bonds broken during the run (of " + std::to_string(s.bonds.size()) + ")",
-                 static_cast<double>(s.bonds.breaks.size()), 0);
+    // The kick must break bonds, or the test would not exercise failure
+    // (a kick that stopped breaking bonds would weaken it without failing).
+    // The run is deterministic, but a chaotic one: the count may move with
+    // the last bit of a platform's arithmetic. Measured 45 of 273 (2-D) and
+    // 55 of 346 (3-D), ~16 %; asserted: between 5 % (a lower bound that
+    // proves the kick breaks a fair share of the bonds, a third of today's)
+    // and 40 % (2.5 x today's: the kick is a perturbation of the assembly,
+    // not a blast that shatters it).
+    const double frac = report_value(tag + "fraction of bonds broken during the run (of " +
+                                         std::to_string(s.bonds.size()) + ")",
+                                     static_cast<double>(s.bonds.breaks.size()) / static_cast<double>(s.bonds.size()),
+                                     0.05);
+    EXPECT_GE(frac, 0.05);
+    EXPECT_LE(frac, 0.40);
     const double dP = norm(linear_momentum(s.particles) - P0) / pscale;
     const double dL = norm(angular_momentum(s.particles) - L0) / lscale;
     EXPECT_LT(report_value(tag + "|dP| / sum m|v|", dP, 1e-12), 1e-12);
@@ -255,6 +267,80 @@ TEST(Invariance, ShuffledMemoryOrderGivesTheSameTrajectory) {
 }
 
 // ---------------------------------------------------------------------------
+// Memory order changed mid-run (issue 11, defect 2). Simulation::reorder
+// stores the particles in a new order, as a sort for locality or a
+// subdomain migration would, while contacts carry shear history (friction,
+// some at their Coulomb limit) and bonds their state, and some bonds have
+// broken. The contact history must follow the pairs by their ids: it is
+// keyed by the ordered id pair (smaller first) and oriented from the
+// smaller id to the larger, so a pair that the new order stores the other
+// way round keeps it (with both vectors negated into the new orientation).
+// Everything else of a step is per particle, or per pair and exactly
+// antisymmetric, and gathered by partner id (see above), so the run after
+// the reorder must be bitwise the run without it. The reorder comes 60
+// steps after a kick of 5e-4 c (strain limits 1e-3): 6-47 bonds have broken
+// by then, and in the undamped runs more break after it. Keyed by ids in memory
+// order, as before the fix, every pair whose order flips loses its shear
+// force, and the trajectories part at the first step.
+// ---------------------------------------------------------------------------
+TEST(Invariance, ReorderMidRunKeepsTheTrajectory) {
+  verif::SerialThreads serial;
+  for (Dim dim : {Dim::two, Dim::three}) {
+    for (double damping : {0.0, 0.7}) {
+      Simulation a = relaxed_bonded_assembly(dim, damping, {BreakCriterion::strain, 1e-3, 1e-3});
+      kick(a, 5, 5e-4);
+      a.initialise();
+      Simulation b = a;
+      a.run(60);
+      b.run(60);
+      std::vector<std::size_t> order(b.particles.size());
+      std::iota(order.begin(), order.end(), std::size_t{0});
+      Rng rng(321);
+      for (std::size_t k = order.size(); k > 1; --k) std::swap(order[k - 1], order[rng.next() % k]);
+      std::vector<std::size_t> new_index(order.size());
+      for (std::size_t k = 0; k < order.size(); ++k) new_index[order[k]] = k;
+      std::size_t history = 0, flipped = 0;
+      for (std::size_t k = 0; k < b.contacts.size(); ++k) {
+        if (b.contacts.fs[k] == Vec3{}) continue;
+        ++history;
+        if (new_index[b.contacts.pairs.i[k]] > new_index[b.contacts.pairs.j[k]]) ++flipped;
+      }
+      const std::size_t broken_before = b.bonds.breaks.size();
+      b.reorder(order);
+      a.run(600);
+      b.run(600);
+      bool bitwise = true;
+      double max_dx = 0;
+      for (std::size_t k = 0; k < order.size(); ++k) {
+        const std::size_t i = order[k];
+        ASSERT_EQ(a.particles.id[i], b.particles.id[k]);
+        bitwise = bitwise && a.particles.x[i] == b.particles.x[k] && a.particles.v[i] == b.particles.v[k] &&
+                  a.particles.w[i] == b.particles.w[k];
+        max_dx = std::max(max_dx, norm(a.particles.x[i] - b.particles.x[k]));
+      }
+      const std::string tag = std::string(dim == Dim::two ? "2-D" : "3-D") + " alpha=" +
+                              std::to_string(damping).substr(0, 3) + " reorder mid-run: ";
+      report_value(tag + "contacts with shear history at the reorder", static_cast<double>(history), 1);
+      report_value(tag + "of them stored the other way round after", static_cast<double>(flipped), 1);
+      report_value(tag + "bonds broken before / after the reorder", static_cast<double>(broken_before),
+                   static_cast<double>(a.bonds.breaks.size()));
+      report_value(tag + "max |x_A - x_B|", max_dx, 0);
+      // The test means something only with history to carry, some of it
+      // flipped, and bonds breaking on both sides of the reorder.
+      EXPECT_GT(flipped, 10u);
+      EXPECT_GT(broken_before, 0u);
+      if (damping == 0) EXPECT_GT(a.bonds.breaks.size(), broken_before);  // damped: all breaks come early
+      EXPECT_TRUE(bitwise) << "the trajectory after the reorder differs (max |dx| = " << max_dx << ")";
+      EXPECT_EQ(a.bonds.breaks.size(), b.bonds.breaks.size());
+      for (std::size_t k = 0; k < a.bonds.breaks.size() && k < b.bonds.breaks.size(); ++k) {
+        EXPECT_EQ(a.bonds.breaks[k].bond, b.bonds.breaks[k].bond);
+        EXPECT_EQ(a.bonds.breaks[k].step, b.bonds.breaks[k].step);
+      }
+    }
+  }
+}
+
+// ---------------------------------------------------------------------------
 // Determinism. The same configuration run twice gives bit-identical
 // positions, velocities and spins; so does a run on 1, 2 and 3 threads:
 // every parallel loop writes per-index results and the gather sums each
@@ -267,12 +353,19 @@ TEST(Invariance, ShuffledMemoryOrderGivesTheSameTrajectory) {
 namespace {
 struct Snapshot {
   std::vector<Vec3> x, v, w;
-  std::size_t breaks, particles, bonds;
+  std::size_t breaks, particles, bonds, contacts;
+  int threads_seen = 1;  // threads of a parallel region during the run
 };
 Snapshot run_case(const CaseConfig& c, int threads, int steps, double kick_speed) {
+  int seen = 1;
 #ifdef _OPENMP
   const int prev = omp_get_max_threads();
   omp_set_num_threads(threads);
+#pragma omp parallel
+  {
+#pragma omp single
+    seen = omp_get_num_threads();
+  }
 #else
   (void)threads;
 #endif
@@ -284,7 +377,8 @@ Snapshot run_case(const CaseConfig& c, int threads, int steps, double kick_speed
 #ifdef _OPENMP
   omp_set_num_threads(prev);
 #endif
-  return {s.particles.x, s.particles.v, s.particles.w, s.bonds.breaks.size(), s.particles.size(), s.bonds.size()};
+  return {s.particles.x, s.particles.v, s.particles.w, s.bonds.breaks.size(), s.particles.size(), s.bonds.size(),
+          s.contacts.size(), seen};
 }
 bool bit_equal(const Snapshot& a, const Snapshot& b) {
   auto eq = [](const std::vector<Vec3>& p, const std::vector<Vec3>& q) {
@@ -315,25 +409,58 @@ TEST(Invariance, DeterministicRunToRun) {
     Snapshot b = run_case(c, 1, 300, 1e-2);
     const std::string tag = dim == Dim::two ? "2-D " : "3-D ";
     EXPECT_TRUE(bit_equal(a, b)) << tag << "run to run";
-    report_value(tag + "determinism (random packing): breaks in the run", static_cast<double>(a.breaks), 0);
+    // The kick must break bonds, or bitwise determinism would be shown only
+    // for a run without failures. At 1e-2 c it breaks nearly all: measured
+    // 264 of 279 (2-D) and 341 of 344 (3-D). Asserted: at least 85 % (today
+    // 94.6 % / 99.1 %, less a margin for the count of a chaotic run moving
+    // with a platform's last bit), and some bonds are still intact (the
+    // run's end state is not trivially "all broken").
+    const double frac = report_value(tag + "determinism (random packing): fraction of bonds broken (of " +
+                                         std::to_string(a.bonds) + ")",
+                                     static_cast<double>(a.breaks) / static_cast<double>(a.bonds), 0.85);
+    EXPECT_GE(frac, 0.85);
+    EXPECT_LT(a.breaks, a.bonds);
   }
 }
 
+// Without OpenMP (the asan preset) every run is serial and the comparison
+// would be serial with serial: skipped, saying so. With it, each run
+// checks that a parallel region of the engine's kind really gets the
+// thread count asked for (a machine or runtime that gave one thread would
+// make this a serial comparison again), and the loops have more items than
+// kParallelMin (particles, bonds and contact pairs), so all of them split.
 TEST(Invariance, DeterministicAcrossThreadCounts) {
+#ifndef _OPENMP
+  GTEST_SKIP() << "this build has no OpenMP (e.g. the asan preset): every loop runs on one thread, so there is no "
+                  "thread count to compare";
+#else
   for (Dim dim : {Dim::two, Dim::three}) {
     const CaseConfig c = large_case(dim);
     const int steps = 50;
     Snapshot a = run_case(c, 1, steps, 2e-3);
     ASSERT_GT(static_cast<std::ptrdiff_t>(a.particles), kParallelMin);
     ASSERT_GT(static_cast<std::ptrdiff_t>(a.bonds), kParallelMin);
+    ASSERT_GT(static_cast<std::ptrdiff_t>(a.contacts), kParallelMin);
     const std::string tag = dim == Dim::two ? "2-D " : "3-D ";
     for (int threads : {2, 3}) {
       Snapshot t = run_case(c, threads, steps, 2e-3);
+      EXPECT_EQ(t.threads_seen, threads) << "a parallel region got " << t.threads_seen << " threads instead of "
+                                         << threads << ": the comparison would not be parallel";
       EXPECT_TRUE(bit_equal(a, t)) << tag << "1 thread vs " << threads;
     }
     report_value(tag + "thread counts: particles", static_cast<double>(a.particles), static_cast<double>(kParallelMin));
-    report_value(tag + "thread counts: breaks in the run", static_cast<double>(a.breaks), 0);
+    report_value(tag + "thread counts: contact pairs", static_cast<double>(a.contacts), static_cast<double>(kParallelMin));
+    // The kick must break bonds (the break record, filled from a parallel
+    // loop, is part of what is compared). Measured 1029 of 15265 (6.7 %,
+    // 2-D) and 930 of 28121 (3.3 %, 3-D) in 50 steps; asserted: between 1 %
+    // and 20 % (a factor 3 or more either side of today's share: the kick
+    // breaks bonds in numbers, and does not shatter the block).
+    const double frac = report_value(tag + "thread counts: fraction of bonds broken (of " + std::to_string(a.bonds) + ")",
+                                     static_cast<double>(a.breaks) / static_cast<double>(a.bonds), 0.01);
+    EXPECT_GE(frac, 0.01);
+    EXPECT_LE(frac, 0.2);
   }
+#endif
 }
 
 // ---------------------------------------------------------------------------
@@ -414,15 +541,22 @@ INSTANTIATE_TEST_SUITE_P(Cases, UnloadedAssembly,
 
 // ---------------------------------------------------------------------------
 // The random packing is asked for a solid fraction phi (case files: default
-// 0.84 in 2-D, 0.6 in 3-D, accepted up to 0.88 / 0.64). The set-up must
-// either deliver it (sum of particle volumes / box volume within 1 % of
-// phi) or say that it did not (a warning in SetupReport), so that a run
-// does not silently start from a looser sample than its case file states.
-// ENGINE BUG: random_dense (src/particles/packing.cpp) removes what overlap
-// its relaxation leaves by shrinking the particles, which at these
-// fractions lowers phi by 3 % (2-D, 0.84 -> ~0.82) and 5-6 % (3-D, 0.6 ->
-// ~0.57; 0.64 -> ~0.56) and pushes radii below the requested range (down
-// to 0.9 R_min in 3-D), with no warning.
+// 0.84 in 2-D, 0.6 in 3-D, accepted up to 0.88 / 0.64). random_dense
+// (src/particles/packing.cpp) jams short of these: it removes the overlap
+// its relaxation leaves by shrinking the particles, which at the defaults
+// ends at phi = 0.818 (2-D) and 0.565 (3-D), measured. The set-up says so
+// (a warning in SetupReport when more than 1 % short, and the achieved
+// fraction in SetupReport::solid_fraction), so that a run does not silently
+// start from a looser sample than its case file states. Asserted:
+//  - the fraction the packing reaches, measured here from the particles,
+//    is the one SetupReport gives (to round-off);
+//  - it is at least 0.81 (2-D) and 0.56 (3-D): today's 0.818 / 0.565 less
+//    about 1 % (a margin for the random draws of another platform's
+//    library; the packing is seeded and deterministic on one), so a packer
+//    that got looser fails;
+//  - a warning naming the solid fraction is given when it is more than
+//    1 % short of the request, and none when it is not.
+// The issue "Rock, not a crystal" raises what the packing reaches.
 // ---------------------------------------------------------------------------
 TEST(Packing, RandomDenseReachesItsSolidFractionOrWarns) {
   verif::SerialThreads serial;
@@ -441,11 +575,15 @@ TEST(Packing, RandomDenseReachesItsSolidFractionOrWarns) {
     for (std::size_t i = 0; i < s.particles.size(); ++i) solid += s.particles.volume(i);
     const Vec3& b = c.packing.size;
     const double phi = solid / (b.x * b.y * (dim == Dim::two ? 1.0 : b.z));
-    const double e = verif::report((dim == Dim::two ? "2-D" : "3-D") + std::string(" random packing solid fraction"), phi,
-                            c.packing.solid_fraction, 1e-2);
-    if (std::abs(e) > 1e-2) {
-      EXPECT_FALSE(rep.warnings.empty()) << "solid fraction " << phi << " instead of " << c.packing.solid_fraction
-                                         << ", and no warning";
-    }
+    const std::string tag = dim == Dim::two ? "2-D" : "3-D";
+    const double floor = dim == Dim::two ? 0.81 : 0.56;
+    verif::report(tag + " random packing solid fraction (vs requested)", phi, c.packing.solid_fraction, 1e-2);
+    EXPECT_GE(report_value(tag + " random packing solid fraction reached", phi, floor), floor);
+    EXPECT_NEAR(rep.solid_fraction, phi, 1e-12 * phi);
+    const bool short_of_target = phi < 0.99 * c.packing.solid_fraction;
+    bool warned = false;
+    for (const auto& w : rep.warnings) warned = warned || w.find("solid fraction") != std::string::npos;
+    EXPECT_EQ(warned, short_of_target) << "solid fraction " << phi << " for " << c.packing.solid_fraction
+                                       << (short_of_target ? ", and no warning" : ", yet a warning");
   }
 }
