@@ -6,6 +6,7 @@
 
 #include "contact/micro_params.hpp"
 #include "particles/packing.hpp"
+#include "io/checkpoint.hpp"
 #include "sim/setup.hpp"
 
 using namespace hfdem;
@@ -161,4 +162,66 @@ TEST(Packing, RandomDenseSortedByCell) {
   std::sort(xa.begin(), xa.end());
   std::sort(xb.begin(), xb.end());
   EXPECT_EQ(xa, xb);
+}
+
+// ---------------------------------------------------------------------------
+// The checkpoint keeps the contact and bond history, with the normal each
+// pair's history vectors refer to (format version 2): a 3-D bonded random
+// assembly, kicked so that contacts slide and bonds break, is encoded after
+// 120 steps, decoded into a fresh build of the same case, and both run on
+// for 200 steps: bit for bit the same (in 3-D the first step after a
+// restore without the normals would carry the history by projection only,
+// which changes the last bits at once).
+// ---------------------------------------------------------------------------
+TEST(Checkpoint, ThreeDContactAndBondHistoryRoundTripsBitForBit) {
+  CaseConfig c;
+  c.dim = Dim::three;
+  c.seed = 5;
+  c.packing.type = "random";
+  c.packing.radius_factor = {0.8, 1.2};
+  c.packing.size = {4, 4, 4};
+  c.packing.solid_fraction = 0.55;
+  c.material.friction = 0.5;
+  c.material.bond.gap_tolerance = 0.1;
+  c.material.bond.criterion = BreakCriterion::strain;
+  c.material.bond.tension = 2e-3;
+  c.material.bond.shear = 2e-3;
+  c.damping = 0.0;
+  Simulation a, b;
+  build_simulation(c, a);
+  build_simulation(c, b);
+  for (std::size_t i = 0; i < a.particles.size(); ++i) {
+    const double q = static_cast<double>(a.particles.id[i]);
+    a.particles.v[i] = Vec3{std::sin(q), std::cos(1.3 * q), std::sin(0.7 * q + 1)} * 3e-3;
+    a.particles.w[i] = Vec3{std::cos(q), std::sin(2.1 * q), std::cos(0.3 * q)} * 6e-3;
+  }
+  a.initialise();
+  a.run(120);
+  std::size_t turned = 0;
+  for (std::size_t k = 0; k < a.contacts.size(); ++k) turned += a.contacts.fs[k] != Vec3{};
+  ASSERT_GT(turned, 5u) << "no contact history to carry";
+  ASSERT_GT(a.bonds.breaks.size(), 0u);
+  const CaseIdentity id{"memory", 1};
+  RunProgress pa;
+  const RunWriter::State out{};
+  const std::string bytes = encode_checkpoint(id, a, nullptr, pa, out, nullptr);
+  CheckpointState ck = decode_checkpoint(bytes, "memory");
+  RunProgress pb;
+  apply_checkpoint(std::move(ck), b, nullptr, pb, nullptr);
+  ASSERT_EQ(b.contacts.normal.size(), a.contacts.normal.size());
+  EXPECT_TRUE(b.contacts.normal == a.contacts.normal);
+  EXPECT_TRUE(b.contacts.fs == a.contacts.fs);
+  ASSERT_EQ(b.bonds.state.size(), a.bonds.state.size());
+  for (std::size_t k = 0; k < a.bonds.state.size(); ++k) {
+    EXPECT_TRUE(a.bonds.state[k].n == b.bonds.state[k].n && a.bonds.state[k].fs == b.bonds.state[k].fs &&
+                a.bonds.state[k].ms == b.bonds.state[k].ms)
+        << "bond " << k;
+  }
+  a.run(200);
+  b.run(200);
+  ASSERT_EQ(a.particles.size(), b.particles.size());
+  for (std::size_t i = 0; i < a.particles.size(); ++i) {
+    ASSERT_TRUE(a.particles.x[i] == b.particles.x[i] && a.particles.w[i] == b.particles.w[i]) << "particle " << i;
+  }
+  EXPECT_EQ(a.bonds.breaks.size(), b.bonds.breaks.size());
 }

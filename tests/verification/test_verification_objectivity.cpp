@@ -155,17 +155,18 @@ RigidRun rigid_rotation(Dim dim, const Vec3& n0, const Vec3& axis_in, double ome
 }
 }  // namespace
 
-// Round-off: each step rounds the turned history (relative 1e-16 per
-// operation, a few dozen operations) and the normal force is a difference
-// (L0 - d, or R_i + R_j - d) of 1e-3 of the terms, so its relative rounding
-// is ~1e-13 per step; over 1,000 steps, random-walk or worst-case linear
-// growth of the history rounding stays below ~1e-13 x 1000 = 1e-10 only if
-// every step were at its worst; 1e-11 leaves a factor ~10 over the measured
-// (printed) values. The defect it catches: without the turn about the
-// normal the shear force of a pair spinning about its normal stays fixed in
-// space, an error of the whole angle turned (here 0.5 rad per 1,000 steps,
-// rel. error ~0.5); the tilt-only projection also drifts in 3-D at second
-// order per step (~5e-5 over the run for the tangential axis).
+// Round-off: each step rounds the turned history (a few dozen operations
+// of relative error 1e-16) and the normal force is a difference (L0 - d,
+// or R_i + R_j - d) of 1e-3 of its terms, so its relative rounding is
+// ~1e-13 per step, not accumulated (it is recomputed from the positions);
+// the history's rounding accumulates over the 1,000 steps, at most linearly:
+// ~1e-13 at 1e-16 per step, more where a step's operations add up. Measured
+// (printed): <= 2.2e-12; 1e-11 leaves a factor ~5. The defect it catches:
+// without the turn about the normal, the shear force of a pair spinning
+// about its normal stays fixed in space, an error of the order of the whole
+// angle turned (0.5 rad over the 1,000 steps at Omega dt = 5e-4: 0.49
+// measured before the fix); the tilt-only projection also drifts at second
+// order per step in 3-D (6.3e-5 over the run about a tangent).
 TEST(Objectivity, RigidlyRotatingPairsKeepForceAndMomentInTheBodyFrame) {
   verif::SerialThreads serial;
   const Vec3 n0 = unit(Vec3{1, 0.4, -0.3});
