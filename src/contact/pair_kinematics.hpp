@@ -98,7 +98,9 @@ inline PlaneTurn plane_turn(bool three, const Vec3& n0, const Vec3& n, const Vec
   t.n = n;
   if (!three) return t;
   const double c = dot(n0, n);
-  if (!(c > -0.5)) return t;  // n0 unset (0), or a flip no step can make: projection
+  // n0 unset (0: c = 0), or a turn by more than 60 degrees, which no stable
+  // step makes (and NaN): projection.
+  if (!(c > 0.5)) return t;
   t.exact = true;
   t.u = cross(n0, n);
   t.inv1c = 1 / (1 + c);

@@ -192,11 +192,11 @@ TEST(Invariance, MomentumConservedWithoutWalls) {
     // The kick must break bonds, or the test would not exercise failure
     // (a kick that stopped breaking bonds would weaken it without failing).
     // The run is deterministic, but a chaotic one: the count may move with
-    // the last bit of a platform's arithmetic. Measured 45 of 273 (2-D) and
-    // 55 of 346 (3-D), ~16 %; asserted: between 5 % (a lower bound that
-    // proves the kick breaks a fair share of the bonds, a third of today's)
-    // and 40 % (2.5 x today's: the kick is a perturbation of the assembly,
-    // not a blast that shatters it).
+    // the last bit of a platform's arithmetic. Measured 46 of 273 (2-D) and
+    // 65 of 346 (3-D), 17-19 %; asserted: between 5 % (a lower bound that
+    // proves the kick breaks a fair share of the bonds, under a third of
+    // today's) and 40 % (over twice today's: the kick is a perturbation of
+    // the assembly, not a blast that shatters it).
     const double frac = report_value(tag + "fraction of bonds broken during the run (of " +
                                          std::to_string(s.bonds.size()) + ")",
                                      static_cast<double>(s.bonds.breaks.size()) / static_cast<double>(s.bonds.size()),
