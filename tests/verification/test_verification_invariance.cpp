@@ -329,7 +329,9 @@ TEST(Invariance, ReorderMidRunKeepsTheTrajectory) {
       // flipped, and bonds breaking on both sides of the reorder.
       EXPECT_GT(flipped, 10u);
       EXPECT_GT(broken_before, 0u);
-      if (damping == 0) EXPECT_GT(a.bonds.breaks.size(), broken_before);  // damped: all breaks come early
+      if (damping == 0) {
+        EXPECT_GT(a.bonds.breaks.size(), broken_before);  // damped: all breaks come early
+      }
       EXPECT_TRUE(bitwise) << "the trajectory after the reorder differs (max |dx| = " << max_dx << ")";
       EXPECT_EQ(a.bonds.breaks.size(), b.bonds.breaks.size());
       for (std::size_t k = 0; k < a.bonds.breaks.size() && k < b.bonds.breaks.size(); ++k) {
