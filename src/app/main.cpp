@@ -140,6 +140,8 @@ int cmd_run(const std::string& path, std::string out, bool force, bool quiet, co
   opt.checkpoints = built->lattice ? nullptr : &checkpoints;
   opt.stop = &g_stop_signal;
   if (const char* k = std::getenv("HFDEM_TEST_KILL_AT_STEP")) opt.kill_at_step = std::atoll(k);
+  if (const char* k = std::getenv("HFDEM_TEST_KILL_SIGNAL"))
+    opt.kill_signal = std::string(k) == "TERM" ? SIGTERM : std::string(k) == "INT" ? SIGINT : SIGKILL;
   RunSummary s;
   {
     StopSignals signals;

@@ -113,7 +113,7 @@ RunSummary run_case(const CaseConfig& c, Simulation& sim, RunObserver& obs, cons
       opt.checkpoints->save(sim, test.get(), prog);
       saved_at = sim.step_count;
     }
-    if (opt.kill_at_step > 0 && sim.step_count == opt.kill_at_step) std::raise(SIGKILL);
+    if (opt.kill_at_step > 0 && sim.step_count == opt.kill_at_step) std::raise(opt.kill_signal);
   }
   if (out.interrupted) {
     // The state at a step boundary: a checkpoint to continue from, no extra

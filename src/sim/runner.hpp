@@ -87,7 +87,11 @@ struct RunOptions {
   // process kills itself with SIGKILL right after step kill_at_step, after any
   // series row and checkpoint of that step, so kill-and-restart tests stop the
   // run at a step they choose instead of by timing. 0: never.
+  // kill_signal (HFDEM_TEST_KILL_SIGNAL: KILL, TERM or INT) is the signal
+  // raised; TERM and INT go through the run's own handler, so the run stops
+  // cleanly right after that step, as if the signal had come then.
   std::int64_t kill_at_step = 0;
+  int kill_signal = SIGKILL;
 };
 
 // Runs to the end. Throws PhysicsError when the state becomes unphysical

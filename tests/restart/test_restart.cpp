@@ -252,19 +252,18 @@ TEST(Restart, SigtermAndSigintCheckpointWriteOutputsAndExitCleanly) {
   Result r = run({"run", case_file, "--out", ref.string(), "--quiet"});
   ASSERT_EQ(r.status, 0) << r.output;
 
-  Result t;
-  {
-    Child c({"run", case_file, "--out", term.string()});
-    ASSERT_FALSE(c.wait_for_lines("checkpoint: step ", 10).empty());
-    c.signal(SIGTERM);
-    t = c.wait();
-  }
+  // The test hook raises SIGTERM right after step 1040 (between the output
+  // rows of 1025 and 1050, after the checkpoint of 1000): the run's own
+  // handler stops it there, with no timing involved.
+  Result t = run({"run", case_file, "--out", term.string()},
+                 {"HFDEM_TEST_KILL_AT_STEP=1040", "HFDEM_TEST_KILL_SIGNAL=TERM"});
   ASSERT_EQ(t.signal, 0) << t.output;
   EXPECT_EQ(t.status, 143) << t.output;
   EXPECT_NE(t.output.find("interrupted by SIGTERM at step "), std::string::npos) << t.output;
   auto summary = nlohmann::json::parse(slurp(term / "summary.json"));
   EXPECT_EQ(summary["stop_reason"], "interrupted");
   const std::int64_t stopped = summary["steps"];
+  EXPECT_EQ(stopped, 1040);
   auto chk = list_checkpoints(term.string());
   ASSERT_FALSE(chk.empty());
   EXPECT_EQ(chk.back().first, stopped) << "the checkpoint is not of the step the run stopped at";
@@ -272,23 +271,18 @@ TEST(Restart, SigtermAndSigintCheckpointWriteOutputsAndExitCleanly) {
   // The series holds the rows up to the stop, no more.
   std::string series = slurp(term / "series.csv");
   std::string last_row = series.substr(series.rfind('\n', series.size() - 2) + 1);
-  EXPECT_LE(std::stoll(last_row), stopped);
-  EXPECT_GT(std::stoll(last_row), stopped - 25);
+  EXPECT_EQ(std::stoll(last_row), 1025);
 
   Result again = run({"run", case_file, "--restart", chk.back().second, "--quiet"});
   ASSERT_EQ(again.status, 0) << again.output;
   expect_same_outputs(ref, term);
 
-  Result i;
-  {
-    Child c({"run", case_file, "--out", intr.string()});
-    ASSERT_FALSE(c.wait_for_lines("checkpoint: step ", 1).empty());
-    c.signal(SIGINT);
-    i = c.wait();
-  }
+  Result i = run({"run", case_file, "--out", intr.string()},
+                 {"HFDEM_TEST_KILL_AT_STEP=250", "HFDEM_TEST_KILL_SIGNAL=INT"});
   EXPECT_EQ(i.status, 130) << i.output;
   EXPECT_NE(i.output.find("interrupted by SIGINT"), std::string::npos) << i.output;
   EXPECT_EQ(nlohmann::json::parse(slurp(intr / "summary.json"))["stop_reason"], "interrupted");
+  EXPECT_EQ(nlohmann::json::parse(slurp(intr / "summary.json"))["steps"], 250);
 }
 
 TEST(Restart, BlowUpExitsThreeNamesCauseAndKeepsACheckpointThatRestarts) {
