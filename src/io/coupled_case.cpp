@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <functional>
 #include <optional>
@@ -56,7 +57,13 @@ void build_lattice(BuiltCase& b, const CaseDocument& doc, bool has_fractures) {
   try {
     b.lattice->start(b.sim);
   } catch (const std::invalid_argument& e) {
-    throw InputError("lattice_flow", doc.locate("lattice_flow"), e.what());
+    // "well K ..." is about that well's position: name its key.
+    std::string key = "lattice_flow";
+    unsigned k = 0;
+    if (std::sscanf(e.what(), "well %u ", &k) == 1) key += ".wells[" + std::to_string(k) + "].position";
+    SourceMark m = doc.locate(key);
+    if (m.line == 0) m = doc.locate(key = "lattice_flow");
+    throw InputError(key, m, e.what());
   }
   b.sim.hook = b.lattice.get();
 }
@@ -168,6 +175,11 @@ std::unique_ptr<BuiltCase> load_case(const std::string& path) {
                          "boundary: no fluid can flow (add fractures that reach the domain's sides)");
     }
   }
+  if (const std::size_t n = out->coupling->uncoupled_nodes(); n > 0)
+    out->setup.warnings.push_back(std::to_string(n) +
+                                  " network node(s) have a porosity cell with no void at the start (phi0 = 0): "
+                                  "eq. 9 has no reference there, so their apertures stay at the initial value "
+                                  "(a larger coupling.porosity_cell includes pore space)");
   if (rep.clusters_isolated > 0)
     out->setup.warnings.push_back(std::to_string(rep.clusters_isolated) + " fracture cluster(s) (" +
                                   std::to_string(rep.nodes_isolated) +
