@@ -380,10 +380,8 @@ TEST(LatticeVerificationReduced, HubbertWillisBreakdown) {
 // the first bond breaks, K_Ic = p_c sqrt(pi a0).
 // The plate: a hexagonal lattice (as in the Sneddon test) with bonds of
 // tensile strength 2e-4 E (shear strength high: the crack runs in tension
-// along a row, the lattice direction 0 deg); the fluid: viscosity 1e-9 E t0
-// (pipes of aperture >= 1e-3 d carry Q with a pressure drop along the crack
-// below 1e-3 of p: toughness-dominated; at 1e-6 the well pressure was
-// 10 x p_c, a viscous regime), compressibility 2/E (stored volume c_f V p
+// along a row, the lattice direction 0 deg); the fluid: viscosity 1e-11 E t0
+// (below: toughness-dominated), compressibility 2/E (stored volume c_f V p
 // of the wet pores ~1 % of the crack volume, counted by the balance test of
 // the unit suite), no leak-off (residual aperture 0).
 // Length (full plate): tolerance 10 % on l over at least half a decade of
@@ -392,34 +390,30 @@ TEST(LatticeVerificationReduced, HubbertWillisBreakdown) {
 // (steps of 0.5 d), the finite plate (l / b <= 0.34: K up ~4 %, l up ~3 %),
 // and the lattice's K_Ic may depend on the crack length (a size effect the
 // test measures rather than assumes away).
+// Viscosity 1e-11 E t0. Since the fix of issue 11's defect 4 a broken
+// bond's pipe opens by the gap gained since it broke (at the tip: the
+// ~1.4e-4 d stretch at failure, not the 0.002 d gap these discs of radius
+// 0.499 start with): the newest pipes of the crack are ~10x narrower, ~1000x
+// less conductive, and at the old 1e-9 the run was viscous (l -31 %, the
+// well pressure 2.3 x the toughness solution). At 1e-11 the pressure drop
+// along the crack is again below 1e-3 of p (1e-12 gives the same l to 0.3 %).
 // Pressure: p sqrt(pi l) = K_Ic is the same balance read the other way, so
-// p carries the length's error halved with the opposite sign (p ~ l^(-1/2)
-// at fixed K: -2 .. -4 % here), and the toughness at which the crack runs,
-// K_run = p sqrt(pi l), in place of the notch's K_Ic. K_run is not a closed
-// form: measured, it is +8 % above K_Ic at the first growth and rises to
-// +19 % at l / b = 0.34 (full plate; +7 .. +15 % on the reduced one; the
-// finite plate would lower it, K being up at fixed p). With the length's
-// share that puts p / p_kgd - 1 at +4 .. +19 % (measured +6.1 .. +17.7 %
-// full, +2.0 .. +9.9 % reduced), and the tests assert [0, +25 %] and
-// [-5 %, +20 %]: what they catch is a change of regime (at viscosity 1e-6
-// the pressure is 10 x p_c), a lost or created fluid volume (p l^2 follows
+// with the crack ahead of l_kgd by e_l, p ~ l^(-1/2) sits (1 + e_l)^(-1/2)
+// below p_kgd, and the finite plate lowers it further: K = p sqrt(pi l) F
+// with F = sqrt(sec(pi l / 2b)) (Feddersen), 1.07 at l / b = 0.34. With
+// e_l <= the length's tolerance that bounds p / p_kgd - 1 below by
+// (1.15)^(-1/2) / 1.07 - 1 = -13 % (reduced; full: (1.10)^(-1/2) / 1.07 - 1
+// = -11 %); above, only the bond-at-a-time growth lifts p between breaks
+// (a step of 0.5 d on l >= 4.75: <= 5 %). Asserted: [-18 %, +8 %] reduced,
+// [-12 %, +5 %] full. They catch a change of regime (viscous: p above p_kgd,
+// at 1e-9 by +96 .. +167 %), a lost or created fluid volume (p l^2 follows
 // Q t), or a pressure-force law off by ~10 %. Compared from the first
 // growth on (l > a0 + 0.5), after the breakdown peak (the notch breaks at
 // p_c, above the p(t) of the closed form there, since it has no notch).
-// Both l and p run above their closed forms, so p l^2 is 10 .. 25 % above
-// what the volume balance with Sneddon's opening allows (the Sneddon test
-// finds the lattice more compliant, not less): a guess, not measured, is
-// that the crack near its tip is narrower than the ellipse (its last broken
-// bonds barely open), so the l counted from broken bonds is longer than the
-// opened one. Open: measure the opening profile of the KGD crack.
-// Issue 11's defects: the fix of defect 4 (a broken bond's pipe opens by the
-// gap gained since it broke, not by its whole gap) lowers each new pipe of
-// the crack by its gap at breaking (0.002 d between these discs of radius
-// 0.499, plus the stretch at failure, ~1.4e-4 d) out of ~0.01 .. 0.03 d:
-// toughness-dominated (viscosity 1e-9), the pipes carry Q with a negligible
-// pressure drop either way, so l and p should move by well under 1 % (the
-// break sequence may shift by a bond, 0.5 d, late in the run). Defects 5
-// (sealed sides here) and 6 (the crack stays joined to the well) do not act.
+// Measured (reduced): l +7 .. +14.5 % ahead, p -0.5 .. -13.4 %, the
+// pressure falling as l / b grows, as the two factors above predict.
+// Defects 5 (sealed sides here) and 6 (the crack stays joined to the well)
+// do not act.
 // ---------------------------------------------------------------------------
 struct KgdRun {
   const char* name;
@@ -429,6 +423,7 @@ struct KgdRun {
   double Q, ramp;  // injection rate; the toughness ramp's dp/dt
   double min_decades, tol_l;
   double p_lo, p_hi;  // asserted band of p / p_kgd - 1
+  double viscosity = 1e-11;  // [E t0]
 };
 
 std::string kgd_plate(const KgdRun& run) {
@@ -445,14 +440,14 @@ material:
   bond: {modulus: 1, stiffness_ratio: 2.5, criterion: strength, tensile_strength: 2.0e-4, shear_strength: 1.0e-2}
 damping: 0.7
 time: {end_time: 1}
-fluid: {viscosity: 1.0e-9, density: 1}
+fluid: {viscosity: %.17g, density: 1}
 fractures:
   aperture: 0.001
   sets:
     - type: list
       fractures:
         - {points: [[%.17g, %.17g], [%.17g, %.17g]]}
-)", run.name, run.nx, run.ny, run.xc - run.a0, y, run.xc + run.a0, y);
+)", run.name, run.nx, run.ny, run.viscosity, run.xc - run.a0, y, run.xc + run.a0, y);
 }
 
 // Half-length of the crack: the extent along x of the cut and broken bonds
@@ -533,7 +528,7 @@ lattice_flow:
 // 0.34), 14,550 steps of injection. Measured: l from 7.5 to 17 over 0.55
 // decades, worst +7.2 %; p +6.1 .. +17.7 %. ~3 min on one core.
 TEST(LatticeVerification, KgdToughnessDominatedLength) {
-  kgd({"kgd", 100, 116, 57, 6.75, 49.75, 17, 2e-5, 3e-8, 0.5, 0.10, 0.0, 0.25});
+  kgd({"kgd", 100, 116, 57, 6.75, 49.75, 17, 2e-5, 3e-8, 0.5, 0.10, -0.12, 0.05});
 }
 
 // A 60 x 70 plate (4,200 discs, b = 30), a0 = 4.25, to l = 10 (l / b =
@@ -543,10 +538,11 @@ TEST(LatticeVerification, KgdToughnessDominatedLength) {
 // start), the finite plate adds ~3 %, and K_Ic comes from a notch of 4.25 d:
 // tolerance 15 % on l, over 0.4 decades (what l / b <= 0.34 leaves from
 // a0 = 4.25; a notch of 3.25 on a 50 x 58 plate gave +18 %: too coarse).
-// Measured: l from 5.0 to 10.25 over 0.45 decades, worst +12.5 %; p +2.0 ..
-// +9.9 %. ~15 s on one core.
+// Measured (viscosity 1e-11, after the fix of defect 4): l from 5.0 to
+// 10.25 over 0.43 decades, worst +14.5 %; p -0.5 .. -13.4 %. ~15 s on one
+// core.
 TEST(LatticeVerificationReduced, KgdToughnessDominatedLength) {
-  kgd({"kgd_reduced", 60, 70, 34, 4.25, 30.25, 10, 3e-5, 2.5e-7, 0.4, 0.15, -0.05, 0.20});
+  kgd({"kgd_reduced", 60, 70, 34, 4.25, 30.25, 10, 3e-5, 2.5e-7, 0.4, 0.15, -0.18, 0.08});
 }
 
 }  // namespace
