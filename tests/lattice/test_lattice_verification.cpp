@@ -403,9 +403,9 @@ TEST(LatticeVerificationReduced, HubbertWillisBreakdown) {
 // with F = sqrt(sec(pi l / 2b)) (Feddersen), 1.07 at l / b = 0.34. With
 // e_l <= the length's tolerance that bounds p / p_kgd - 1 below by
 // (1.15)^(-1/2) / 1.07 - 1 = -13 % (reduced; full: (1.10)^(-1/2) / 1.07 - 1
-// = -11 %); above, only the bond-at-a-time growth lifts p between breaks
-// (a step of 0.5 d on l >= 4.75: <= 5 %). Asserted: [-18 %, +8 %] reduced,
-// [-12 %, +5 %] full. They catch a change of regime (viscous: p above p_kgd,
+// = -11 %); the bond-at-a-time growth moves p either way between breaks
+// (a step of 0.5 d: <= 5 % on l >= 4.75, <= 3 % on l >= 7.5). Asserted:
+// [-18 %, +8 %] reduced, [-15 %, +5 %] full. They catch a change of regime (viscous: p above p_kgd,
 // at 1e-9 by +96 .. +167 %), a lost or created fluid volume (p l^2 follows
 // Q t), or a pressure-force law off by ~10 %. Compared from the first
 // growth on (l > a0 + 0.5), after the breakdown peak (the notch breaks at
@@ -525,10 +525,11 @@ lattice_flow:
 }
 
 // The 100 x 116 plate (11,600 discs, b = 50), a0 = 6.75, to l = 17 (l / b =
-// 0.34), 14,550 steps of injection. Measured: l from 7.5 to 17 over 0.55
-// decades, worst +7.2 %; p +6.1 .. +17.7 %. ~3 min on one core.
+// 0.34). Measured at viscosity 1e-11 (after the fix of defect 4): worst
+// +9.8 % over 0.52 decades, p ~12 % below p_kgd at l = 17 (before the fix,
+// at 1e-9: +7.2 %, p +6.1 .. +17.7 %). ~3 min on one core.
 TEST(LatticeVerification, KgdToughnessDominatedLength) {
-  kgd({"kgd", 100, 116, 57, 6.75, 49.75, 17, 2e-5, 3e-8, 0.5, 0.10, -0.12, 0.05});
+  kgd({"kgd", 100, 116, 57, 6.75, 49.75, 17, 2e-5, 3e-8, 0.5, 0.10, -0.15, 0.05});
 }
 
 // A 60 x 70 plate (4,200 discs, b = 30), a0 = 4.25, to l = 10 (l / b =
