@@ -22,7 +22,7 @@ target_link_libraries(hfdem_flow PUBLIC hfdem_base Eigen3::Eigen PRIVATE hfdem_w
 
 file(GLOB HFDEM_SOURCES CONFIGURE_DEPENDS
   particles/*.cpp neighbor/*.cpp contact/*.cpp bond/*.cpp integrate/*.cpp
-  boundary/*.cpp coupling/*.cpp sim/*.cpp io/*.cpp)
+  boundary/*.cpp coupling/*.cpp observe/*.cpp sim/*.cpp io/*.cpp)
 list(FILTER HFDEM_SOURCES EXCLUDE REGEX "io/(case_reader|flow_[^/]*)\\.cpp$")
 add_library(hfdem_lib STATIC ${HFDEM_SOURCES})
 target_link_libraries(hfdem_lib PUBLIC hfdem_flow PRIVATE hfdem_warnings CGAL::CGAL)

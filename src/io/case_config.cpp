@@ -216,6 +216,23 @@ void parse_test(const CaseNode& n, CaseConfig& c) {
 
 }  // namespace
 
+namespace {
+// `events:` the microseismic catalogue (docs/microseismicity.md); the
+// moment's SI scale comes from the units (0: normalised without reference).
+void parse_events(const CaseNode& root, const UnitSystem& u, CaseConfig& c) {
+  if (u.can_convert()) c.events.moment_si = u.to_si(1.0, Dimension{2, 1, -2});
+  auto e = root.optional_child("events");
+  if (!e) return;
+  if (!e->is_map()) root.fail_key("events", "must be a mapping, e.g. {distance: 2, magnitude_bin: 0.1}");
+  c.events.distance = e->number_or("distance", c.events.distance);
+  e->require_positive("distance", c.events.distance);
+  c.events.shear_wave_speed = e->number_or("shear_wave_speed", 0, dim::velocity);
+  if (c.events.shear_wave_speed < 0) e->fail_key("shear_wave_speed", "must be zero (automatic) or positive");
+  c.events.magnitude_bin = e->number_or("magnitude_bin", c.events.magnitude_bin);
+  e->require_positive("magnitude_bin", c.events.magnitude_bin);
+}
+}  // namespace
+
 CaseConfig parse_case(CaseDocument& doc) {
   CaseConfig c;
   CaseNode root = doc.root();
@@ -258,6 +275,7 @@ CaseConfig parse_case(CaseDocument& doc) {
     if (keep < 1 || keep > 1000000) k->fail_key("keep", "must be an integer >= 1 (the newest checkpoints kept)");
     c.checkpoint.keep = static_cast<int>(keep);
   }
+  parse_events(root, u, c);
   if (c.time.steps == 0 && c.time.end_time == 0 && c.test.type == "none")
     root.fail_key("time", "give time.steps or time.end_time (or a test that stops by itself)");
   return c;

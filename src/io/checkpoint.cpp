@@ -318,6 +318,18 @@ CaseIdentity case_identity(const std::string& case_path) {
   return id;
 }
 
+namespace {
+// The event grouper's state (observe/events.hpp) as one section (version 3).
+void put_events(Out& o, const EventCatalogue& ev) {
+  o.section(tag("EVNT"), [&] { o.vec(ev.pack()); });
+}
+std::vector<double> get_events(In& in) {
+  std::vector<double> v;
+  in.section(tag("EVNT"), [&] { v = in.vec<double>(); });
+  return v;
+}
+}  // namespace
+
 std::string encode_checkpoint(const CaseIdentity& id, const Simulation& sim, const LoadingTest* test,
                               const RunProgress& prog, const RunWriter::State& output,
                               const HydroCoupling* coupling) {
@@ -438,6 +450,7 @@ std::string encode_checkpoint(const CaseIdentity& id, const Simulation& sim, con
     o.put<std::int64_t>(s.solves);
     o.put(s.worst_balance);
   });
+  put_events(o, prog.events);
   o.section(tag("END."), [] {});
   const std::uint64_t sum = fnv1a64(o.b.data(), o.b.size());
   o.put(sum);
@@ -612,6 +625,7 @@ CheckpointState decode_checkpoint(const std::string& bytes, const std::string& n
     s.solves = in.get<std::int64_t>();
     s.worst_balance = in.get<double>();
   });
+  ck.events = get_events(in);
   in.section(tag("END."), [] {});
   if (in.pos() != body) in.bad("bytes after the end section");
   return ck;
@@ -711,6 +725,11 @@ void apply_checkpoint(CheckpointState&& ck, Simulation& sim, LoadingTest* test, 
   progress.samples = ck.progress.samples;
   progress.energy.initial = ck.progress.energy.initial;
   progress.energy.work = ck.progress.energy.work;
+  try {
+    progress.events.unpack(ck.events);
+  } catch (const std::invalid_argument& e) {
+    throw InputError("--restart", {}, "checkpoint '" + ck.file + "': " + e.what());
+  }
   if (coupling && ck.coupled) {
     try {
       coupling->restore(ck.coupling);

@@ -16,7 +16,7 @@
 
 namespace hfdem {
 
-inline constexpr std::uint32_t kCheckpointVersion = 2;  // 2: bond and contact history keep their normal
+inline constexpr std::uint32_t kCheckpointVersion = 3;  // 2: bond and contact history keep their normal; 3: event grouper
 
 // 64-bit FNV-1a.
 std::uint64_t fnv1a64(const void* data, std::size_t n, std::uint64_t h = 14695981039346656037ull);
@@ -55,6 +55,7 @@ struct CheckpointState {
   RunWriter::State output;
   bool coupled = false;
   HydroCoupling::State coupling;
+  std::vector<double> events;  // EventCatalogue::pack()
 };
 
 // The bytes of a checkpoint of the current state of a run.

@@ -1,4 +1,5 @@
 #include "io/run_output.hpp"
+#include "io/event_output.hpp"
 
 #include <yaml-cpp/yaml.h>
 
@@ -339,6 +340,7 @@ void RunWriter::finish(const Simulation& sim, const RunSummary& s, const SetupRe
     write_heads("heads_final");
     write_maps(sim, "final");
   }
+  write_event_outputs(dir_, s.events, sim, case_, j);
   write_file_atomic(dir_ + "/summary.json", j.dump(2) + "\n");
   if (!s.curve.empty()) {
     std::ostringstream o;

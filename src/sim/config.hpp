@@ -96,6 +96,14 @@ struct CheckpointConfig {
   int keep = 3;                // the newest this many are kept in <run>/checkpoints/
 };
 
+// The microseismic event catalogue (observe/events.hpp, docs/microseismicity.md).
+struct EventConfig {
+  double distance = 2;          // spatial window [mean particle diameters]
+  double shear_wave_speed = 0;  // [velocity]; 0: d_mean sqrt(k_s / m_mean) of the bonds
+  double magnitude_bin = 0.1;   // Delta M of the b-value estimate
+  double moment_si = 0;         // N m of one unit of moment of the case; 0: no reference scales
+};
+
 struct CaseConfig {
   std::string name = "case";
   std::uint64_t seed = 1;
@@ -114,6 +122,7 @@ struct CaseConfig {
   TestConfig test;
   OutputConfig output;
   CheckpointConfig checkpoint;
+  EventConfig events;
 };
 
 }  // namespace hfdem

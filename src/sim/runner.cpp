@@ -68,6 +68,7 @@ RunSummary run_case(const CaseConfig& c, Simulation& sim, RunObserver& obs, cons
   }
   obs.extra_columns(out.columns);
   prog.energy.start(sim);
+  prog.events.configure(c.events, sim);
   // A restart overwrites the state (and the progress) made from the built case.
   const bool restarted = opt.checkpoints && opt.checkpoints->restore(sim, test.get(), prog);
   prog.energy.prepare(sim);
@@ -98,6 +99,7 @@ RunSummary run_case(const CaseConfig& c, Simulation& sim, RunObserver& obs, cons
     }
     sim.step();
     if (c.time.energy_check) prog.energy.after_step(sim);
+    prog.events.after_step(sim);
     if (test && test->after_step(sim)) {
       done = true;
       out.stop_reason = test->stop_reason();
@@ -129,6 +131,8 @@ RunSummary run_case(const CaseConfig& c, Simulation& sim, RunObserver& obs, cons
   out.time = sim.time;
   out.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   out.final_row = row;
+  out.events = prog.events;
+  out.events.finish(sim);
   if (test) {
     out.results = test->results();
     out.curve = test->curve();

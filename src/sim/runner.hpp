@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "core/units.hpp"
+#include "observe/events.hpp"
 #include "sim/config.hpp"
 #include "sim/protocol.hpp"
 #include "sim/setup.hpp"
@@ -42,6 +43,7 @@ struct RunSummary {
   std::vector<double> final_row;
   std::vector<NamedValue> results;  // from the loading test, if any
   std::vector<StressStrainPoint> curve;
+  EventCatalogue events;  // the microseismic events (closed at the end of the run)
 };
 
 struct RunControl {
@@ -63,6 +65,7 @@ struct RunProgress {
   RunControl plan;
   std::int64_t samples = 0;  // series rows written after the initial one
   EnergyMonitor energy;
+  EventCatalogue events;  // grouper state: open events and the catalogue so far
 };
 
 // Saves and restores checkpoints; io/ knows the file format, the run loop
