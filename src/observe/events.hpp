@@ -91,6 +91,7 @@ class EventCatalogue {
   void finish(const Simulation& sim);
   const std::vector<SeismicEvent>& events() const { return done_; }
   const EventConfig& config() const { return cfg_; }
+  std::size_t open_count() const { return open_.size(); }
   double shear_wave_speed() const { return vs_; }
   double window_length() const { return dist_; }
   // The whole state as numbers (checkpoints), and back.

@@ -266,6 +266,11 @@ TEST(Cli, SameCaseSameSeedBitIdentical) {
   EXPECT_GT(broken, 1000) << "the crushing broke too few bonds to test much";
   EXPECT_GT(jb["final"]["contacts_active"].get<double>(), 100);
   EXPECT_EQ(slurp(a / "series.csv"), slurp(b / "series.csv"));
+  // The event catalogue (grouped in break order, summed in id order).
+  EXPECT_GT(jb["events"]["count"].get<long>(), 20);  // 38 when written: the fast crush groups its 1,768 breaks
+  EXPECT_EQ(slurp(a / "events.csv"), slurp(b / "events.csv"));
+  EXPECT_EQ(ja["events"].dump(), jb["events"].dump());
+  EXPECT_EQ(ja["damage"].dump(), jb["damage"].dump());
   for (const char* f : {"vtk/particles_000001.vtu", "vtk/bonds_000001.vtu"}) {
     ASSERT_TRUE(fs::exists(a / f)) << f;
     EXPECT_TRUE(slurp(a / f) == slurp(b / f)) << f;

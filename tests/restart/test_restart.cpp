@@ -486,6 +486,55 @@ TEST(Restart, CheckpointRoundTripInProcessIsBitForBit) {
               encode_checkpoint(id, b->sim, nullptr, pa, out, b->coupling.get()));
 }
 
+// The event grouper's state goes through a checkpoint (section EVNT): a
+// crushing run checkpointed while events are open (their particles and
+// start forces held) continues to the same catalogue, number for number, as
+// the uninterrupted run. A field left out of pack/unpack (start forces,
+// window ends, the breaks already grouped) changes later events.
+TEST(Restart, EventCatalogueRoundTripsThroughACheckpoint) {
+  const std::string case_file = kCases + "/dem_walls.yaml";
+  auto a = load_case(case_file);
+  auto b = load_case(case_file);
+  const CaseIdentity id = case_identity(case_file);
+  LoadingTest ta(a->config.test, a->sim), tb(b->config.test, b->sim);
+  RunProgress pa, pb;
+  pa.plan = plan_run(a->config, a->sim);
+  pb.plan = plan_run(b->config, b->sim);
+  pa.events.configure(a->config.events, a->sim);
+  pb.events.configure(b->config.events, b->sim);
+  std::size_t closed_at_cut = 0;
+  for (int s = 0; s < 6000; ++s) {
+    a->sim.step();
+    ta.after_step(a->sim);
+    pa.events.after_step(a->sim);
+    if (pa.events.open_count() >= 1 && pa.events.events().size() >= 5) {
+      closed_at_cut = pa.events.events().size();
+      break;
+    }
+  }
+  ASSERT_GT(closed_at_cut, 0u) << "no open event to checkpoint";
+  const std::int64_t cut = a->sim.step_count;
+  RunWriter::State out{};
+  CheckpointState ck = decode_checkpoint(encode_checkpoint(id, a->sim, &ta, pa, out, nullptr), "memory");
+  apply_checkpoint(std::move(ck), b->sim, &tb, pb, nullptr);
+  EXPECT_EQ(pb.events.open_count(), pa.events.open_count());
+  for (int s = 0; s < 1500; ++s) {
+    a->sim.step();
+    b->sim.step();
+    ta.after_step(a->sim);
+    tb.after_step(b->sim);
+    pa.events.after_step(a->sim);
+    pb.events.after_step(b->sim);
+  }
+  pa.events.finish(a->sim);
+  pb.events.finish(b->sim);
+  EXPECT_GT(pa.events.events().size(), closed_at_cut + 10) << "too few events after the cut at step " << cut;
+  EXPECT_TRUE(pa.events.pack() == pb.events.pack());
+  ASSERT_EQ(pa.events.events().size(), pb.events.events().size());
+  for (std::size_t k = 0; k < pa.events.events().size(); ++k)
+    EXPECT_EQ(pa.events.events()[k].parts.m0, pb.events.events()[k].parts.m0) << "event " << k;
+}
+
 TEST(Restart, CaseIdentityIgnoresCommentsAndCheckpointSection) {
   const fs::path work = scratch("identity");
   fs::create_directories(work);
