@@ -102,9 +102,11 @@ GutenbergRichter b_value(const std::vector<double>& mags, double dm) {
   return g;
 }
 
-std::array<std::size_t, 12> break_orientation_histogram(const Simulation& sim) {
+std::array<std::size_t, 12> break_orientation_histogram(const Simulation& sim, std::size_t count) {
   std::array<std::size_t, 12> h{};
-  for (const auto& br : sim.bonds.breaks) {
+  const std::size_t n = std::min(count, sim.bonds.breaks.size());
+  for (std::size_t b = 0; b < n; ++b) {
+    const auto& br = sim.bonds.breaks[b];
     const Vec3 n = sim.bonds.state[br.bond].n;
     if (n.x == 0 && n.y == 0) continue;
     // Bin k is centred on 15 k degrees: [15 k - 7.5, 15 k + 7.5) modulo 180.

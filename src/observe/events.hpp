@@ -27,6 +27,7 @@
 // 2-D: 2 x 2, per unit thickness.
 #include <array>
 #include <cstdint>
+#include <cstddef>
 #include <map>
 #include <string>
 #include <vector>
@@ -79,7 +80,8 @@ GutenbergRichter b_value(const std::vector<double>& magnitudes, double dm);
 // direction); bin k is centred on 15 k degrees, [15 k - 7.5, 15 k + 7.5), so
 // the hexagonal lattice's bond directions 0, 60, 120 fall in bins 0, 4, 8.
 // The crack plane lies at 90 degrees to the normal.
-std::array<std::size_t, 12> break_orientation_histogram(const Simulation& sim);
+// Of the first `count` breaks (all by default).
+std::array<std::size_t, 12> break_orientation_histogram(const Simulation& sim, std::size_t count = SIZE_MAX);
 
 class EventCatalogue {
  public:
