@@ -8,6 +8,7 @@ Writes into RUN_DIR/figures/:
   stress_strain.png   axial stress against axial (and lateral) strain, if a loading test ran
   network_*.png, displacement_*.png, bonds_*.png, aperture_permeability.png
                       for coupled runs (from the CSV snapshots they write)
+  events_magnitude_frequency.png, events_map.png   the event catalogue (scripts/plot_events.py)
 """
 import csv
 import glob
@@ -18,6 +19,9 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from plot_events import plot_events  # noqa: E402
 
 
 def read_csv(path):
@@ -120,6 +124,7 @@ def main():
     plot_series(run, out)
     plot_stress_strain(run, out)
     plot_maps(run, out)
+    plot_events(run, out)
     print(f"figures are in {out}/")
     return 0
 

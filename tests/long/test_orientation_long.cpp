@@ -4,9 +4,9 @@
 // boundary's tensile reaction: tests/unit/orientation_test_util.hpp); the
 // histogram of the broken-bond normals in 12 bins of 15 degrees has no bin
 // beyond +-25 % of the mean (3 sigma of the Poisson noise of ~167 a bin).
-// Expected to pass once the genesis of issue 12 lands: today's
-// `packing: random` (jammed at a solid fraction ~0.82) is measured in
-// docs/microseismicity.md; the bound is not to be weakened.
+// Today's `packing: random` (jammed at a solid fraction ~0.82) passes:
+// 2,006 breaks pooled over seeds of a 40 x 40 box, the largest deviation +20 %
+// (docs/microseismicity.md); 42 s with the hex contrast on one core.
 #include <gtest/gtest.h>
 
 #include <cmath>
