@@ -11,11 +11,11 @@ namespace {
 std::string events_csv(const EventCatalogue& ev) {
   std::ostringstream o;
   o.precision(12);
-  o << "id,time,x,y,z,breaks,m0,mw,iso,dc,clvd,mode\n";
+  o << "id,time,x,y,z,breaks,m0,mw,iso,dc,clvd,mode,energy,me\n";
   for (const auto& e : ev.events())
     o << e.id << "," << e.time << "," << e.centroid.x << "," << e.centroid.y << "," << e.centroid.z << ","
       << e.breaks << "," << e.parts.m0 << "," << e.magnitude << "," << e.parts.iso << "," << e.parts.dc << ","
-      << e.parts.clvd << "," << e.parts.mode << "\n";
+      << e.parts.clvd << "," << e.parts.mode << "," << e.energy << "," << e.energy_magnitude << "\n";
   return o.str();
 }
 
@@ -47,6 +47,7 @@ std::string events_vtp(const EventCatalogue& ev) {
   column("iso", [](const SeismicEvent& e) { return e.parts.iso; });
   column("dc", [](const SeismicEvent& e) { return e.parts.dc; });
   column("clvd", [](const SeismicEvent& e) { return e.parts.clvd; });
+  column("energy", [](const SeismicEvent& e) { return e.energy; });
   o << "</PointData>\n</Piece>\n</PolyData>\n</VTKFile>\n";
   return o.str();
 }

@@ -23,23 +23,23 @@ namespace {
 
 // The names hfdem writes into a run folder, by folder. A name may carry
 // ".tmp": the temporary of an atomic write that a killed run left.
-//   top level: io/run_output.hpp (run), io/flow_output.cpp (hfdem flow)
+//   top level: io/run_output.hpp (run), io/event_output.hpp, io/flow_output.cpp (hfdem flow)
 //   vtk/: RunWriter::snapshot, checkpoints/: checkpoint_path,
 //   maps/: RunWriter::write_heads / write_maps, figures/: scripts/plot.py
 const std::regex& top_level_names() {
   static const std::regex r(
       R"((\.hfdem-run|series\.csv|stress_strain\.csv|(particles|bonds|network|lattice)\.pvd|summary\.json|)"
       R"(case\.resolved\.yaml|hfdem\.log|nodes\.csv|segments\.csv|network\.vtp|fractures\.vtp|)"
-      R"(flow_summary\.json|well_history\.csv)(\.tmp)?)");
+      R"(flow_summary\.json|well_history\.csv|events\.csv|events\.pvd)(\.tmp)?)");
   return r;
 }
 const std::regex& sub_names(const std::string& folder) {
-  static const std::regex vtk(R"((particles|bonds|network|lattice)_[0-9]{6}\.(vtu|vtp)(\.tmp)?)");
+  static const std::regex vtk(R"(((particles|bonds|network|lattice)_[0-9]{6}\.(vtu|vtp)|events\.vtp)(\.tmp)?)");
   static const std::regex chk(R"(step_[0-9]{8}\.chk(\.tmp)?)");
   static const std::regex maps(R"((heads_first_step|heads_final|displacement_[xy]_[^/]+|bonds_[^/]+)\.csv(\.tmp)?)");
   static const std::regex figures(
       R"((series|aperture_permeability|stress_strain|heads_first_step|heads_final|displacement_[xy]_[^/]+|)"
-      R"(bonds_[^/]+)\.png)");
+      R"(bonds_[^/]+|events_magnitude_frequency|events_map)\.png)");
   static const std::regex none("$^");
   if (folder == "vtk") return vtk;
   if (folder == "checkpoints") return chk;

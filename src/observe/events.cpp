@@ -72,6 +72,23 @@ double moment_magnitude(double m0, double moment_si) {
   return 2.0 / 3.0 * std::log10(m0);
 }
 
+double bond_strain_energy(const BondState& s, const BondSection& sec, double kn, double ks) {
+  double e = 0;
+  auto add = [&](double f2, double k) {
+    if (k > 0) e += f2 / (2 * k);
+  };
+  add(s.fn * s.fn, kn * sec.A);
+  add(dot(s.fs, s.fs), ks * sec.A);
+  add(dot(s.ms, s.ms), kn * sec.I);
+  add(s.mn * s.mn, ks * sec.J);
+  return e;
+}
+
+double energy_magnitude(double de, double energy_si) {
+  if (!(de > 0)) return -std::numeric_limits<double>::infinity();
+  return 2.0 / 3.0 * std::log10(de * (energy_si > 0 ? energy_si : 1.0)) - 3.2;
+}
+
 GutenbergRichter b_value(const std::vector<double>& mags, double dm) {
   GutenbergRichter g;
   std::map<long long, std::size_t> bins;
@@ -104,8 +121,8 @@ GutenbergRichter b_value(const std::vector<double>& mags, double dm) {
 
 std::array<std::size_t, 12> break_orientation_histogram(const Simulation& sim, std::size_t count) {
   std::array<std::size_t, 12> h{};
-  const std::size_t n = std::min(count, sim.bonds.breaks.size());
-  for (std::size_t b = 0; b < n; ++b) {
+  const std::size_t upto = std::min(count, sim.bonds.breaks.size());
+  for (std::size_t b = 0; b < upto; ++b) {
     const auto& br = sim.bonds.breaks[b];
     const Vec3 n = sim.bonds.state[br.bond].n;
     if (n.x == 0 && n.y == 0) continue;
@@ -238,6 +255,8 @@ void EventCatalogue::add_break(const Simulation& sim, std::size_t bond, const Ve
     target->t_first = t;
   }
   target->positions.push_back(pos);
+  target->energy += bond_strain_energy(sim.bonds.state[bond], sim.bonds.section[bond], sim.bonds.kn[bond],
+                                       sim.bonds.ks[bond]);
   join(sim, *target, bond);
   target->t_close = t + window_end(*target);
 }
@@ -267,6 +286,8 @@ void EventCatalogue::close(const Simulation& sim, Open& e) {
   ev.moment = m;
   ev.parts = decompose_moment(m, dim_);
   ev.magnitude = moment_magnitude(ev.parts.m0, cfg_.moment_si);
+  ev.energy = e.energy;
+  ev.energy_magnitude = energy_magnitude(ev.energy, cfg_.moment_si);
   done_.push_back(ev);
 }
 
@@ -293,8 +314,8 @@ void EventCatalogue::finish(const Simulation& sim) {
   std::sort(done_.begin(), done_.end(), [](const auto& a, const auto& b) { return a.id < b.id; });
 }
 
-// State as numbers: [seen, next_id, n_open, {id, t_first, t_close, np, pos..., ns, parts..., nk,
-// (lo, hi, kind, fx, fy, fz)...}..., n_done, {id, time, cx, cy, cz, breaks, m(9)}...]
+// State as numbers: [seen, next_id, n_open, {id, t_first, t_close, energy, np, pos..., ns, parts..., nk,
+// (lo, hi, kind, fx, fy, fz)...}..., n_done, {id, time, cx, cy, cz, breaks, energy, m(9)}...]
 std::vector<double> EventCatalogue::pack() const {
   std::vector<double> v;
   auto put = [&](double x) { v.push_back(x); };
@@ -306,6 +327,7 @@ std::vector<double> EventCatalogue::pack() const {
     puti(e.id);
     put(e.t_first);
     put(e.t_close);
+    put(e.energy);
     puti(static_cast<std::int64_t>(e.positions.size()));
     for (const auto& x : e.positions) v.insert(v.end(), {x.x, x.y, x.z});
     puti(static_cast<std::int64_t>(e.parts.size()));
@@ -324,6 +346,7 @@ std::vector<double> EventCatalogue::pack() const {
     put(d.time);
     v.insert(v.end(), {d.centroid.x, d.centroid.y, d.centroid.z});
     puti(d.breaks);
+    put(d.energy);
     for (const auto& row : d.moment) v.insert(v.end(), row.begin(), row.end());
   }
   return v;
@@ -343,6 +366,7 @@ void EventCatalogue::unpack(const std::vector<double>& v) {
     e.id = geti();
     e.t_first = get();
     e.t_close = get();
+    e.energy = get();
     e.positions.resize(static_cast<std::size_t>(geti()));
     for (auto& x : e.positions) {
       x.x = get();
@@ -369,6 +393,8 @@ void EventCatalogue::unpack(const std::vector<double>& v) {
     d.centroid.y = get();
     d.centroid.z = get();
     d.breaks = geti();
+    d.energy = get();
+    d.energy_magnitude = energy_magnitude(d.energy, cfg_.moment_si);
     for (auto& row : d.moment)
       for (auto& x : row) x = get();
     d.parts = decompose_moment(d.moment, dim_);

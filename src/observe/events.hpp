@@ -59,7 +59,16 @@ struct SeismicEvent {
   Tensor3 moment{};
   MomentDecomposition parts;
   double magnitude = 0;  // Mw (SI) or relative 2/3 log10 M0
+  double energy = 0;     // strain energy of its bonds at their breaks
+  double energy_magnitude = 0;  // YADE's Me = 2/3 log10 dE - 3.2 (Caulk et al. 2020)
 };
+
+// The strain energy a bond holds in state s: the normal, shear, bending and
+// twisting springs, F^2 / 2K with K = kn A, ks A, kn I, ks J.
+double bond_strain_energy(const BondState& s, const BondSection& sec, double kn, double ks);
+// Me = 2/3 log10 dE - 3.2, dE in J (energy_si: J of one energy unit of the
+// case; 0: in the case's units, a relative value).
+double energy_magnitude(double de, double energy_si);
 
 // Moment magnitude Mw = 2/3 (log10 M0 - 9.1) with M0 in N m, or with
 // moment_si = 0 the relative magnitude 2/3 log10 M0 in the case's units.
@@ -112,6 +121,7 @@ class EventCatalogue {
     std::vector<Vec3> positions;      // of its breaks
     std::vector<std::int64_t> parts;  // particle ids in S, sorted
     std::map<Key, Vec3> start;        // f_start of each pair of S
+    double energy = 0;                // strain energy of its broken bonds at the break
   };
   void add_break(const Simulation& sim, std::size_t bond, const Vec3& pos, double t);
   void join(const Simulation& sim, Open& e, std::size_t bond);

@@ -31,6 +31,7 @@ BondSection disc_section(double R) {
 struct ChainResult {
   EventCatalogue cat;
   double F = 0, L = 0;
+  double dF = 0;  // the last step's increment of F
   Vec3 n;
   int breaks = 0;
 };
@@ -56,8 +57,9 @@ ChainResult tension_chain(double angle_deg) {
   s.initialise();
   s.integrator.dt = 0.2 * s.critical_timestep().dt_crit;
   r.cat.configure(EventConfig{}, s);
-  double F_prev = 0, L_prev = 0;
+  double F_prev = 0, L_prev = 0, F_prev2 = 0;
   for (int it = 0; it < 200000 && s.bonds.breaks.empty(); ++it) {
+    F_prev2 = F_prev;
     F_prev = -s.bonds.state[1].fn;  // tension > 0
     L_prev = norm(s.particles.x[2] - s.particles.x[1]);
     s.step();
@@ -65,6 +67,7 @@ ChainResult tension_chain(double angle_deg) {
   }
   r.F = F_prev;
   r.L = L_prev;
+  r.dF = F_prev - F_prev2;
   s.particles.v[0] = s.particles.v[3] = {};
   for (int it = 0; it < 4000; ++it) {
     s.step();
@@ -77,13 +80,15 @@ ChainResult tension_chain(double angle_deg) {
 
 }  // namespace
 
-// One bond breaking in tension: M = F L n (x) n. The catalogue takes the
-// force at the break (the trial state that exceeded the strength), F_prev +
-// one step's increment kn A v dt ~ 1e-6 of F here, and the branch vector at
-// the event's close, longer than L by the recoil of A and B: each moves back
-// by its outer bond's stretch F / (kn A) = 2e-3 L, a damped swing at most
-// doubling it: (l - L) / L <= 2 x 2 x 2e-3 = 0.8 % (measured 0.79 %). Inside
-// the 5 %; asserted: 1 % of F L on every component.
+// One bond breaking in tension: M = F L n (x) n, F and L of the last intact
+// state. The catalogue takes the force at the break (the trial state that
+// exceeded the strength), F + about one step's increment dF (0.27 % of F
+// here, measured in the run), and the branch vector at the event's close,
+// longer than L by the recoil of A and B: each moves back by its outer
+// bond's stretch F / (kn A) = 2e-3 L, a damped swing at most doubling it:
+// (l - L) / L <= 2 x 2 x 2e-3 = 0.8 %. Bound asserted on every component:
+// (dF / F + 0.8 %) of F L, itself checked to be inside the 5 %
+// (measured: M_nn / F L = 1.0079 against a bound of 1.07 %).
 TEST(Events, TensileBondBreakGivesFLnn) {
   for (double angle : {0.0, 30.0, 105.0}) {
     ChainResult r = tension_chain(angle);
@@ -92,19 +97,28 @@ TEST(Events, TensileBondBreakGivesFLnn) {
     const SeismicEvent& e = r.cat.events()[0];
     ASSERT_GT(r.F, 0);
     const double FL = r.F * r.L;
+    const double bound = r.dF / r.F + 0.008;
+    ASSERT_LT(bound, 0.05);
     const double nv[3] = {r.n.x, r.n.y, r.n.z};
     for (int i = 0; i < 3; ++i)
       for (int j = 0; j < 3; ++j)
-        EXPECT_NEAR(e.moment[i][j], FL * nv[i] * nv[j], 0.01 * FL) << "angle " << angle << " M" << i << j;
+        EXPECT_NEAR(e.moment[i][j], FL * nv[i] * nv[j], bound * FL) << "angle " << angle << " M" << i << j;
     EXPECT_EQ(e.breaks, 1);
-    std::printf("angle %g: F L = %.6g, M_nn / (F L) = %.6f, m0 = %.6g, iso %.4f dc %.4f\n", angle, FL,
+    std::printf("angle %g: bound %.4f, F L = %.6g, M_nn / (F L) = %.6f, m0 = %.6g, iso %.4f dc %.4f\n", angle, bound, FL,
                 (e.moment[0][0] * nv[0] * nv[0] + 2 * e.moment[0][1] * nv[0] * nv[1] + e.moment[1][1] * nv[1] * nv[1]) / FL,
                 e.parts.m0, e.parts.iso, e.parts.dc);
-    EXPECT_NEAR(e.parts.m0, FL / std::sqrt(2.0), 0.01 * FL);
+    EXPECT_NEAR(e.parts.m0, FL / std::sqrt(2.0), bound * FL);
     // 2-D: F L n(x)n is half isotropic, half double couple (in the plane).
     EXPECT_NEAR(e.parts.iso, 0.5, 0.01);
     EXPECT_EQ(e.parts.mode, "tensile");
     EXPECT_NEAR(e.magnitude, 2.0 / 3.0 * std::log10(e.parts.m0), 1e-12);  // no reference scales
+    // The bond's strain energy at the break, F_b^2 / (2 kn A) with kn A = 1
+    // and F <= F_b <= F + 1.5 dF (the breaking step's increment: measured
+    // 1.05 dF, the pair still accelerating; no shear or bending in a
+    // straight chain), and YADE's Me of it.
+    EXPECT_GE(e.energy, r.F * r.F / 2 * (1 - 1e-9));
+    EXPECT_LE(e.energy, (r.F + 1.5 * r.dF) * (r.F + 1.5 * r.dF) / 2);
+    EXPECT_NEAR(e.energy_magnitude, 2.0 / 3.0 * std::log10(e.energy) - 3.2, 1e-12);
   }
 }
 
