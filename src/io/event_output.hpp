@@ -1,6 +1,6 @@
 #pragma once
 // The files of the microseismic event catalogue (observe/events.hpp):
-//   events.csv               id,time,x,y,z,breaks,m0,mw,iso,dc,clvd,mode
+//   events.csv               id,time,x,y,z,breaks,m0,mw,iso,dc,clvd,mode,energy,me
 //   events.pvd + vtk/events.vtp   the events as points (time, m0, mw, ...)
 //   summary.json             events: {count, b_value, mc, mw_max, ...} and
 //                            damage: {orientation_histogram, ...}
