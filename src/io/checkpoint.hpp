@@ -17,7 +17,7 @@
 
 namespace hfdem {
 
-inline constexpr std::uint32_t kCheckpointVersion = 2;  // 2: bond and contact history keep their normal
+inline constexpr std::uint32_t kCheckpointVersion = 3;  // 2: bond and contact history keep their normal; 3: event grouper
 
 // 64-bit FNV-1a.
 std::uint64_t fnv1a64(const void* data, std::size_t n, std::uint64_t h = 14695981039346656037ull);
@@ -58,6 +58,7 @@ struct CheckpointState {
   HydroCoupling::State coupling;
   bool lattice = false;  // a lattice-flow run (section LATT)
   LatticeFlow::State lattice_state;
+  std::vector<double> events;  // EventCatalogue::pack()
 };
 
 // The bytes of a checkpoint of the current state of a run.

@@ -526,7 +526,7 @@ lattice_flow:
 
 // The 100 x 116 plate (11,600 discs, b = 50), a0 = 6.75, to l = 17 (l / b =
 // 0.34). Measured at viscosity 1e-11 (after the fix of defect 4): worst
-// +9.8 % over 0.52 decades, p ~12 % below p_kgd at l = 17 (before the fix,
+// +9.9 % over 0.51 decades, p -13.7 .. +1.2 % (before the fix,
 // at 1e-9: +7.2 %, p +6.1 .. +17.7 %). ~3 min on one core.
 TEST(LatticeVerification, KgdToughnessDominatedLength) {
   kgd({"kgd", 100, 116, 57, 6.75, 49.75, 17, 2e-5, 3e-8, 0.5, 0.10, -0.15, 0.05});

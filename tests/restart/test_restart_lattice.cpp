@@ -48,7 +48,10 @@ struct Result {
 };
 
 Result run(const std::string& args, const std::string& env = "") {
-  const fs::path log = fs::path(HFDEM_BINARY_DIR) / "test_restart_lattice_scratch" / "last_output.txt";
+  // One log per test (ctest runs the tests of this file in parallel).
+  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+  const fs::path log = fs::path(HFDEM_BINARY_DIR) / "test_restart_lattice_scratch" /
+                       (std::string(info ? info->name() : "none") + "_output.txt");
   const std::string cmd = env + " '" + kExe + "' " + args + " > '" + log.string() + "' 2>&1";
   const int st = std::system(cmd.c_str());
   Result r;
