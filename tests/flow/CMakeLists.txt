@@ -13,3 +13,4 @@ hfdem_test(test_network3d verification hfdem_flow test_network3d.cpp)
 # executable and tests/flow/read_network_vtp.py).
 hfdem_test(test_flow_case_3d unit hfdem_flow test_flow_case_3d.cpp)
 add_dependencies(test_flow_case_3d hfdem)
+hfdem_test(test_permeability unit hfdem_flow test_permeability.cpp)
