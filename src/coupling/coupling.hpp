@@ -27,6 +27,12 @@ struct CouplingConfig {
   double aperture_max_factor = 10;  // e_max = factor x e0
   double stencil_radius = 0;        // [length]; 0: 1.5 x mean segment length
   bool fluid_forces = true;
+  // Stimulated region (flow/stimulated_region.hpp): nodes whose k = e^2/12
+  // rose by more than this factor.
+  double stimulated_factor = 2.0;
+  // The permeability tensor (flow/permeability.hpp) at every output row too
+  // (series columns k_xx, k_yy, k_xy); always at the start and the end.
+  bool permeability_series = false;
 };
 
 class HydroCoupling : public StepHook {
@@ -44,6 +50,9 @@ class HydroCoupling : public StepHook {
   const std::vector<double>& porosity() const { return phi_; }
   const std::vector<double>& initial_porosity() const { return phi0_; }
   const std::vector<int>& well_nodes() const { return wells_; }
+  const CouplingConfig& config() const { return cfg_; }
+  // Side of the porosity cells (after start(); 0 before).
+  double porosity_cell() const { return probe_ ? probe_->cell() : 0.0; }
   // Nodes whose porosity cell held no void at the start: their aperture
   // stays at its initial value (PorosityAperture::coupled()).
   std::size_t uncoupled_nodes() const {

@@ -115,4 +115,10 @@ PermeabilityTensor network_permeability(const FlowNetwork& net, const Permeabili
   return network_permeability(net, *solver, options);
 }
 
+PermeabilityTensor initial_network_permeability(const FlowNetwork& net, const PermeabilityOptions& options) {
+  FlowNetwork initial = net;
+  for (FlowNode& n : initial.nodes) n.aperture = n.initial_aperture;
+  return network_permeability(initial, options);
+}
+
 }  // namespace hfdem

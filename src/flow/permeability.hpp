@@ -70,6 +70,10 @@ PermeabilityTensor network_permeability(const FlowNetwork& net, FlowSolver& solv
 // The same with a fresh sparse LDL^T solver.
 PermeabilityTensor network_permeability(const FlowNetwork& net, const PermeabilityOptions& options = {});
 
+// The tensor with every node at its initial aperture (FlowNode::initial_aperture,
+// e0): the network as a coupled run starts it (restart-safe: e0 is kept).
+PermeabilityTensor initial_network_permeability(const FlowNetwork& net, const PermeabilityOptions& options = {});
+
 // Eigen-decomposition of a symmetric d x d matrix (d = 2, 3): fills
 // principal (descending) and direction of t from t.k.
 void principal_axes(PermeabilityTensor& t);

@@ -27,6 +27,9 @@ CouplingConfig parse_coupling(const CaseNode& n) {
   c.stencil_radius = n.number_or("stencil_radius", 0.0, dim::length);
   n.require_nonnegative("stencil_radius", c.stencil_radius);
   c.fluid_forces = n.boolean_or("fluid_forces", true);
+  c.stimulated_factor = n.number_or("stimulated_factor", 2.0);
+  if (!(c.stimulated_factor > 1)) n.fail_key("stimulated_factor", "must be > 1 (a factor of the initial permeability)");
+  c.permeability_series = n.boolean_or("permeability_series", false);
   return c;
 }
 

@@ -1,5 +1,7 @@
 #include "io/flow_output.hpp"
 
+#include "io/flow_permeability.hpp"
+
 #include <algorithm>
 #include <bit>
 #include <cmath>
@@ -264,6 +266,7 @@ void write_flow_outputs(const std::string& out_dir, const FlowCaseConfig& cfg, c
     write_network_vtp(f, net, problem.boundary, sol, problem.three_d);
   }
   nlohmann::json j = flow_summary(net, sol);
+  j["permeability_tensor"] = permeability_json(network_permeability(net, {problem.three_d ? 3 : 2}));
   if (problem.three_d) {
     add_3d_summary(j, problem, cfg);
     auto f = open_out(out_dir + "/fractures.vtp");
@@ -393,8 +396,10 @@ void write_transient_outputs(const std::string& out_dir, const FlowCaseConfig& c
     auto f = open_out(out_dir + "/fractures.vtp");
     write_fractures_vtp(f, cfg.fractures, cfg.domain.box, problem.build3d);
   }
+  nlohmann::json j = transient_summary(cfg, problem, flow, stats);
+  j["permeability_tensor"] = permeability_json(network_permeability(net, {problem.three_d ? 3 : 2}));
   auto f = open_out(out_dir + "/flow_summary.json");
-  f << transient_summary(cfg, problem, flow, stats).dump(2) << '\n';
+  f << j.dump(2) << '\n';
 }
 
 void print_transient_report(std::ostream& os, const FlowCaseConfig& cfg, const FlowProblem& problem,

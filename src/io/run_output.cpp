@@ -1,5 +1,7 @@
 #include "io/run_output.hpp"
 
+#include "io/coupled_permeability.hpp"
+
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
@@ -32,7 +34,7 @@ std::string unit_label(const Dimension& d, const std::string& system) {
       {dim::stress, "Pa", "E"},          {dim::force, "N", "E*d^2"},
       {{2, 1, -2}, "J", "E*d^3"},        {dim::velocity, "m/s", "d/t0"},
       {dim::density, "kg/m^3", "rho"},   {dim::flow_rate, "m^3/s", "d^3/t0"},
-      {dim::volume, "m^3", "d^3"},
+      {dim::volume, "m^3", "d^3"},       {{2, 0, 0}, "m^2", "d^2"},
   };
   for (const auto& k : known)
     if (k.d == d) return system == "SI" ? k.si : k.norm;
@@ -60,6 +62,7 @@ void RunWriter::extra_columns(std::vector<SeriesColumn>& cols) const {
   cols.push_back({"permeability_ratio", dim::none});
   cols.push_back({"injection_rate", dim::flow_rate});
   cols.push_back({"mass_balance_relative", dim::none});
+  permeability_series_columns(*coupling_, cols);
 }
 
 void RunWriter::extra_values(const Simulation&, std::vector<double>& row) const {
@@ -74,6 +77,7 @@ void RunWriter::extra_values(const Simulation&, std::vector<double>& row) const 
   const auto& sol = coupling_->solution();
   row.insert(row.end(), {sol.ratios.mean_aperture, sol.ratios.permeability, coupling_->injection_rate(),
                          sol.balance.mass_balance_relative});
+  permeability_series_values(*coupling_, row);
 }
 
 void RunWriter::write_heads(const std::string& name) const {
@@ -336,6 +340,8 @@ void RunWriter::finish(const Simulation& sim, const RunSummary& s, const SetupRe
     f["worst_mass_balance_relative"] = coupling_->worst_mass_balance();
     f["clusters_isolated"] = sol.report.clusters_isolated;
     j["flow"] = f;
+    add_coupled_permeability(j, *coupling_);
+    j["permeability_tensor"]["unit"] = unit_label({2, 0, 0}, case_.units);
     write_heads("heads_final");
     write_maps(sim, "final");
   }

@@ -10,6 +10,7 @@
 
 #include "flow/network3d.hpp"
 #include "flow/permeability.hpp"
+#include "flow/stimulated_region.hpp"
 #include "fractures/generators.hpp"
 
 using namespace hfdem;
@@ -157,4 +158,36 @@ TEST(Permeability, ThreeOrthogonalSets3DGiveTwiceSnow) {
               t.raw[2][2] / k - 1, t.asymmetry);
   EXPECT_EQ(t.rows().size(), 3u);
   EXPECT_EQ(t.directions_deg()[0].size(), 2u);
+}
+
+TEST(StimulatedRegion, UnionOfCellsCountsOverlapsOnce) {
+  // Three nodes on a line, 1 apart, cells of side 2, factor 2. With the
+  // third node's k up by 1.44 only (out), the union of the squares [-1, 1]
+  // and [0, 2] (x) x [-1, 1] (y) is 3 x 2 = 6 (a sum of cells: 8); with all
+  // three in (k up by 2.25), 4 x 2 = 8 (sum: 12). Exact arithmetic on
+  // small integers: DOUBLE_EQ.
+  FlowNetwork net;
+  for (int i = 0; i < 3; ++i) {
+    FlowNode n;
+    n.position = {double(i), 0, 0};
+    n.initial_aperture = 1.0;
+    n.aperture = i == 2 ? 1.2 : 1.5;  // k / k0 = 1.44 (out) or 2.25 (in)
+    net.nodes.push_back(n);
+  }
+  StimulatedRegion r = stimulated_region(net, 2.0, 2.0, 2);
+  EXPECT_EQ(r.nodes, 2u);
+  EXPECT_DOUBLE_EQ(r.measure, 6.0);  // [-1, 2] x [-1, 1]
+  EXPECT_DOUBLE_EQ(r.lo.x, -1.0);
+  EXPECT_DOUBLE_EQ(r.hi.x, 2.0);
+  net.nodes[2].aperture = 1.5;
+  r = stimulated_region(net, 2.0, 2.0, 2);
+  EXPECT_DOUBLE_EQ(r.measure, 8.0);
+  // 3-D: the line of three cubes, 4 x 2 x 2; then cubes of side 2 at
+  // (0,0,0) and (1,1,1) only, overlapping in a unit cube: 8 + 8 - 1.
+  r = stimulated_region(net, 2.0, 2.0, 3);
+  EXPECT_DOUBLE_EQ(r.measure, 16.0);
+  net.nodes[1].position = {1, 1, 1};
+  net.nodes[2].aperture = 1.0;
+  r = stimulated_region(net, 2.0, 2.0, 3);
+  EXPECT_DOUBLE_EQ(r.measure, 15.0);
 }

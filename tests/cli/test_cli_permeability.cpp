@@ -1,0 +1,86 @@
+// summary.json `permeability_tensor` and `stimulated_region` of a coupled
+// run (issue 17), against the closed form of its regular network.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <vector>
+
+#include "cli_run.hpp"
+
+namespace fs = std::filesystem;
+using hfdem::cli_test::kDir;
+using hfdem::cli_test::Result;
+using hfdem::cli_test::run;
+using hfdem::cli_test::scratch;
+
+TEST(CliPermeability, CoupledRunWritesTheTensorAndTheStimulatedRegion) {
+  // coupled_small.yaml: two orthogonal regular sets (spacing 4, offset 2),
+  // e0 = 0.5, in the packing's bounding box. At the start every node has
+  // e0, every fracture spans the box, so the field under linear boundary
+  // pressure is linear and K_xx = n_h e0^3 / (12 H), K_yy = n_v e0^3 / (12 W)
+  // exactly (flow/permeability.hpp; n_h the fractures along x, reaching
+  // side xmin, H the box height). The box and the counts come from the
+  // nodes in maps/heads_first_step.csv (10 significant digits: 1e-8
+  // relative tolerance; a wrong volume or a missing fracture is O(1/4)).
+  const fs::path out = scratch("permeability");
+  const Result r = run("run " + kDir + "/coupled_small.yaml --out " + out.string() + " --quiet");
+  ASSERT_EQ(r.status, 0) << r.output;
+  std::ifstream sf(out / "summary.json");
+  const nlohmann::json j = nlohmann::json::parse(sf);
+  ASSERT_TRUE(j.contains("permeability_tensor"));
+  const auto& p = j["permeability_tensor"];
+  EXPECT_TRUE(p["valid"].get<bool>());
+  EXPECT_EQ(p["unit"], "d^2");
+
+  std::ifstream hf(out / "maps/heads_first_step.csv");
+  std::string line;
+  std::getline(hf, line);
+  std::vector<double> xs, ys;
+  while (std::getline(hf, line)) {
+    std::istringstream ls(line);
+    double x, y;
+    char c;
+    ls >> x >> c >> y;
+    xs.push_back(x), ys.push_back(y);
+  }
+  ASSERT_GT(xs.size(), 4u);
+  const auto [x0, x1] = std::minmax_element(xs.begin(), xs.end());
+  const auto [y0, y1] = std::minmax_element(ys.begin(), ys.end());
+  const double w = *x1 - *x0, h = *y1 - *y0, e = 0.5;
+  const double n_h = static_cast<double>(std::count(xs.begin(), xs.end(), *x0));
+  const double n_v = static_cast<double>(std::count(ys.begin(), ys.end(), *y0));
+  EXPECT_EQ(n_h, 4);
+  EXPECT_EQ(n_v, 4);
+  const double kxx = n_h * e * e * e / (12 * h), kyy = n_v * e * e * e / (12 * w);
+  const auto& k0 = p["initial"];
+  ASSERT_EQ(k0.size(), 2u);
+  ASSERT_EQ(k0[0].size(), 2u);
+  EXPECT_NEAR(k0[0][0].get<double>() / kxx, 1.0, 1e-8);
+  EXPECT_NEAR(k0[1][1].get<double>() / kyy, 1.0, 1e-8);
+  EXPECT_LT(std::abs(k0[0][1].get<double>()), 1e-12 * kxx);
+  EXPECT_EQ(k0[0][1], k0[1][0]);  // symmetrised
+  // The run changes the apertures: the final tensor is another one, with
+  // principal values (descending) and their directions.
+  const auto& k1 = p["final"];
+  ASSERT_EQ(k1.size(), 2u);
+  EXPECT_NE(k1[0][0].get<double>(), k0[0][0].get<double>());
+  const auto& pf = p["principal_final"];
+  ASSERT_EQ(pf["values"].size(), 2u);
+  ASSERT_EQ(pf["directions_deg"].size(), 2u);
+  EXPECT_GE(pf["values"][0].get<double>(), pf["values"][1].get<double>());
+  EXPECT_GT(pf["values"][1].get<double>(), 0.0);
+  const double trace = k1[0][0].get<double>() + k1[1][1].get<double>();
+  EXPECT_NEAR((pf["values"][0].get<double>() + pf["values"][1].get<double>()) / trace, 1.0, 1e-12);
+  EXPECT_LT(p["asymmetry_final"].get<double>(), 1e-12);
+  // Stimulated region: the default factor 2 and the porosity cell (4 mean
+  // diameters, 4 x ~1.0); this short run opens nothing by a factor sqrt 2.
+  const auto& s = j["stimulated_region"];
+  EXPECT_EQ(s["factor"], 2.0);
+  EXPECT_NEAR(s["cell"].get<double>(), 4.0, 0.1);
+  EXPECT_TRUE(s.contains("area"));
+  EXPECT_EQ(s["nodes"], 0);
+}
