@@ -13,6 +13,7 @@
 #endif
 
 #include "app/progress.hpp"
+#include "core/si_format.hpp"
 #include "bench/bench_dem.hpp"
 #include "flow/bench_flow.hpp"
 #include "core/error.hpp"
@@ -121,7 +122,7 @@ int cmd_run(const std::string& path, std::string out, bool force, bool quiet, co
   con.open_log(out + "/hfdem.log", ck.has_value());
   for (const auto& w : rep.warnings) con.warn("warning: " + w);
   con.say("hfdem " HFDEM_VERSION ": case '" + c.name + "' (" + path + "), " + describe(*built) +
-          ", dt = " + std::to_string(rep.dt) + " (" + c.units + " units)");
+          ", dt = " + format_quantity(rep.dt, "time", c.units, 4) + " (" + c.units + " units)");
   RunWriter writer(out, c, coupling, built->lattice.get());
   if (ck) {
     if (ck->hfdem_version != HFDEM_VERSION)
@@ -165,10 +166,10 @@ int cmd_run(const std::string& path, std::string out, bool force, bool quiet, co
     con.warn("continue with: hfdem run " + path + " --restart " + checkpoints.latest());
     return 128 + sig;
   }
-  con.say("stopped at step " + std::to_string(s.steps) + ", t = " + std::to_string(s.time) + ": " + s.stop_reason);
-  for (const auto& r : s.results)
-    con.say("  " + r.name + " = " + std::to_string(r.value) + " [" +
-            (r.unit == "stress" ? unit_label(dim::stress, c.units) : r.unit) + "]");
+  con.say("stopped at step " + std::to_string(s.steps) + ", t = " + format_quantity(s.time, "time", c.units, 4) + ": " +
+          s.stop_reason);
+  // Engineering prefixes, 3 digits (core/si_format.hpp); summary.json keeps full precision.
+  for (const auto& r : s.results) con.say("  " + r.name + " = " + format_quantity(r.value, r.unit, c.units));
   con.say("results are in " + out + "/ (series.csv, summary.json, particles.pvd, bonds.pvd)");
   return 0;
 }
