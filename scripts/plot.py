@@ -8,9 +8,17 @@ Writes into RUN_DIR/figures/:
   stress_strain.png   axial stress against axial (and lateral) strain, if a loading test ran
   network_*.png, displacement_*.png, bonds_*.png, aperture_permeability.png
                       for coupled runs (from the CSV snapshots they write)
+  permeability.png    coupled runs: the network's permeability ellipses at the
+                      start and the end (summary.json permeability_tensor)
+  breakdown.png, lattice_*.png
+                      lattice-flow runs: the breakdown curve and maps of the
+                      cracks over the pore pressure with the wet front
+                      (scripts/plot_lattice.py)
 """
 import csv
 import glob
+import json
+import math
 import os
 import sys
 
@@ -107,6 +115,52 @@ def plot_maps(run, out):
         plt.close(fig)
 
 
+def plot_permeability(run, out):
+    """The permeability ellipses x^T K^-1 x = 1 (semi-axes sqrt(k1), sqrt(k2)
+    along the principal directions) of the network at the start and the end."""
+    summary = json.load(open(os.path.join(run, "summary.json")))
+    p = summary.get("permeability_tensor")
+    if not p or len(p["initial"]) != 2:
+        return
+    unit = p.get("unit", "")
+    root = unit[:-2] if unit.endswith("^2") else f"sqrt({unit})"
+    fig, ax = plt.subplots(figsize=(5.5, 5.2))
+    r = 0
+    for key, colour, name in (("initial", "tab:blue", "start"), ("final", "tab:red", "end")):
+        k = p[key]
+        a, b, c = k[0][0], k[0][1], k[1][1]
+        # Eigen-decomposition of the symmetric 2 x 2.
+        m, d = 0.5 * (a + c), math.hypot(0.5 * (a - c), b)
+        k1, k2 = m + d, m - d
+        th = 0.5 * math.atan2(2 * b, a - c)
+        s1, s2 = math.sqrt(max(k1, 0)), math.sqrt(max(k2, 0))
+        xs, ys = [], []
+        for i in range(181):
+            u = 2 * math.pi * i / 180
+            x, y = s1 * math.cos(u), s2 * math.sin(u)
+            xs.append(x * math.cos(th) - y * math.sin(th))
+            ys.append(x * math.sin(th) + y * math.cos(th))
+        r = max(r, s1)
+        ax.plot(xs, ys, color=colour,
+                label=f"{name}: k1 = {k1:.3g}, k2 = {k2:.3g} [{unit}], {math.degrees(th):.1f} deg")
+        ax.plot([-s1 * math.cos(th), s1 * math.cos(th)], [-s1 * math.sin(th), s1 * math.sin(th)], color=colour,
+                lw=0.7, ls="--")
+    ax.set_xlim(-1.6 * r, 1.6 * r)
+    ax.set_ylim(-1.6 * r, 1.6 * r)
+    ax.set_aspect("equal")
+    ax.axhline(0, color="0.8", lw=0.5)
+    ax.axvline(0, color="0.8", lw=0.5)
+    ax.xaxis.set_major_locator(plt.MaxNLocator(5))
+    ax.yaxis.set_major_locator(plt.MaxNLocator(5))
+    ax.set_xlabel(f"sqrt(k) along x [{root}]")
+    ax.set_ylabel(f"sqrt(k) along y [{root}]")
+    ax.set_title("network permeability ellipses (x^T K^-1 x = 1)")
+    ax.legend(loc="upper center", fontsize=8, bbox_to_anchor=(0.5, -0.13))
+    fig.tight_layout()
+    fig.savefig(os.path.join(out, "permeability.png"), dpi=120)
+    plt.close(fig)
+
+
 def main():
     if len(sys.argv) != 2:
         print(__doc__)
@@ -120,6 +174,13 @@ def main():
     plot_series(run, out)
     plot_stress_strain(run, out)
     plot_maps(run, out)
+    plot_permeability(run, out)
+    sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+    import plot_lattice
+
+    cols, units = read_csv(os.path.join(run, "series.csv"))
+    plot_lattice.plot_breakdown(run, out, cols, units, label)
+    plot_lattice.plot_lattice_maps(run, out, units)
     print(f"figures are in {out}/")
     return 0
 
