@@ -83,4 +83,25 @@ TEST(CliPermeability, CoupledRunWritesTheTensorAndTheStimulatedRegion) {
   EXPECT_NEAR(s["cell"].get<double>(), 4.0, 0.1);
   EXPECT_TRUE(s.contains("area"));
   EXPECT_EQ(s["nodes"], 0);
+  // `hfdem plot` draws the two ellipses.
+  const Result p2 = run("plot " + out.string());
+  ASSERT_EQ(p2.status, 0) << p2.output;
+  EXPECT_GT(fs::file_size(out / "figures/permeability.png"), 10000u);
+}
+
+TEST(CliPermeability, LatticePlotDrawsTheBreakdownCurveAndTheCrackMaps) {
+  // lattice_small.yaml: 23 lattice snapshots; the maps are at most 6 of
+  // them, evenly chosen, the first and the last among them.
+  const fs::path out = scratch("lattice_plot");
+  const Result r = run("run " + kDir + "/lattice_small.yaml --out " + out.string() + " --quiet");
+  ASSERT_EQ(r.status, 0) << r.output;
+  const Result p = run("plot " + out.string());
+  ASSERT_EQ(p.status, 0) << p.output;
+  EXPECT_GT(fs::file_size(out / "figures/breakdown.png"), 10000u);
+  int maps = 0;
+  for (const auto& e : fs::directory_iterator(out / "figures"))
+    maps += e.path().filename().string().rfind("lattice_", 0) == 0 && e.path().extension() == ".png";
+  EXPECT_EQ(maps, 6);
+  EXPECT_TRUE(fs::exists(out / "figures/lattice_000000.png"));
+  EXPECT_TRUE(fs::exists(out / "figures/lattice_000022.png"));
 }
