@@ -22,6 +22,29 @@ from matplotlib.collections import LineCollection, PolyCollection
 MAX_MAPS = 6
 
 
+def breakdown_point(cols, wells):
+    """(time, pressure, how) of the breakdown of well 0, or None.
+
+    Rate control: the peak well pressure, when the pressure falls after it
+    by more than 5 % (the classic breakdown of a rate-driven test). Pressure
+    control (or a peak at the end): the well pressure at the first bond
+    break, as docs/verification.md reads the Hubbert-Willis case."""
+    t, p = cols["time"], cols["injection_pressure"]
+    if not t:
+        return None
+    if wells and wells[0].get("peak_pressure", 0) > 0:
+        pk, tp = wells[0]["peak_pressure"], wells[0]["peak_time"]
+        after = [q for ti, q in zip(t, p) if ti > tp]
+        if after and min(after) < 0.95 * pk:
+            return tp, pk, "peak pressure"
+    broken = [a + b for a, b in zip(cols.get("bonds_broken_tension", [0] * len(t)),
+                                    cols.get("bonds_broken_shear", [0] * len(t)))]
+    for k in range(1, len(t)):
+        if broken[k] > broken[0]:
+            return t[k], p[k], "first bond break"
+    return None
+
+
 def plot_breakdown(run, out, cols, units, label):
     if "injection_pressure" not in cols:
         return
@@ -37,13 +60,14 @@ def plot_breakdown(run, out, cols, units, label):
     ax2.plot(t, cols["injected_volume"], color="tab:orange", label="injected volume")
     ax2.set_ylabel(label("injected_volume", units), color="tab:orange")
     ax2.tick_params(axis="y", labelcolor="tab:orange")
-    if wells and wells[0].get("peak_pressure", 0) > 0:
-        # peak_time counts from the flow's start, which is the run's t = 0
-        # unless the run was restarted (lattice runs are not yet).
-        pk, tp = wells[0]["peak_pressure"], wells[0]["peak_time"]
+    point = breakdown_point(cols, wells)
+    if point:
+        tp, pk, how = point
+        pu = units.get("injection_pressure", "")
         ax.plot([tp], [pk], "o", color="tab:red", ms=8, zorder=5)
-        ax.annotate(f"breakdown: {pk:.4g} [{units.get('injection_pressure', '')}]\nat t = {tp:.4g}",
-                    (tp, pk), textcoords="offset points", xytext=(10, -28), fontsize=9, color="tab:red")
+        right = tp > 0.6 * (t[-1] if t else 1)
+        ax.annotate(f"breakdown ({how}):\np = {pk:.4g} [{pu}] at t = {tp:.4g}", (tp, pk), textcoords="offset points",
+                    xytext=(-12 if right else 12, -34), ha="right" if right else "left", fontsize=9, color="tab:red")
         ax.axvline(tp, color="tab:red", lw=0.8, ls="--")
     ax.set_title("breakdown curve (well 0)")
     ax.grid(alpha=0.3)
@@ -114,6 +138,8 @@ def plot_lattice_maps(run, out, units):
     for t, f, (pts, lines, polys, a) in read:
         fig, ax = plt.subplots(figsize=(7, 7), layout="constrained")
         wet = a["wet"][1]
+        # Thinner lines on larger lattices, so that narrow wet bands stay visible.
+        lw = min(2.0, max(0.5, 2.0 * (1300.0 / max(len(polys), 1)) ** 0.5))
         tri = [pts[c] for c in polys]
         dry = [p for p, w in zip(tri, wet) if not w]
         wet_tri = [p for p, w in zip(tri, wet) if w]
@@ -124,7 +150,7 @@ def plot_lattice_maps(run, out, units):
         fig.colorbar(pc, ax=ax, fraction=0.046, pad=0.02, label=f"pore pressure (wet pores) [{pu}]")
         if lines:
             segs = [pts[c] for c in lines]
-            lc = LineCollection(segs, array=a["aperture"][0], cmap="autumn_r", linewidths=2.0, clim=(0, amax))
+            lc = LineCollection(segs, array=a["aperture"][0], cmap="autumn_r", linewidths=lw, clim=(0, amax))
             ax.add_collection(lc)
             fig.colorbar(lc, ax=ax, orientation="horizontal", fraction=0.046, pad=0.1,
                          label=f"crack opening (aperture) [{lu}]")
@@ -137,7 +163,7 @@ def plot_lattice_maps(run, out, units):
                     edges[(min(i, j), max(i, j))] += 1
         front = [pts[[i, j]] for (i, j), n in edges.items() if n == 1]
         if front:
-            ax.add_collection(LineCollection(front, colors="k", linewidths=1.0, label="wet front"))
+            ax.add_collection(LineCollection(front, colors="k", linewidths=0.5 * lw, label="wet front"))
         ax.autoscale_view()
         ax.set_aspect("equal")
         ax.set_xlabel(f"x [{lu}]" if lu else "x")
