@@ -105,3 +105,23 @@ TEST(CliPermeability, LatticePlotDrawsTheBreakdownCurveAndTheCrackMaps) {
   EXPECT_TRUE(fs::exists(out / "figures/lattice_000000.png"));
   EXPECT_TRUE(fs::exists(out / "figures/lattice_000022.png"));
 }
+
+TEST(CliPermeability, FlowRunReportsTheTensor) {
+  // cases/flow_regular.yaml: 19 + 19 fractures (spacing 5, offset 5) across
+  // a 100 x 100 box, e = 0.5: K = diag(19 e^3 / (12 x 100)) exactly (the
+  // field under linear boundary pressure is linear; flow/permeability.hpp);
+  // round-off over ~400 unknowns: 1e-12 relative. The well (a fixed
+  // pressure of the flow problem) takes no part in the tensor's solves.
+  const fs::path out = scratch("flow_permeability");
+  const Result r = run("flow " + std::string(HFDEM_SOURCE_DIR) + "/cases/flow_regular.yaml --out " + out.string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  std::ifstream sf(out / "flow_summary.json");
+  const nlohmann::json j = nlohmann::json::parse(sf);
+  const auto& p = j["permeability_tensor"];
+  const double k = 19 * 0.125 / 1200.0;
+  EXPECT_NEAR(p["tensor"][0][0].get<double>() / k, 1.0, 1e-12);
+  EXPECT_NEAR(p["tensor"][1][1].get<double>() / k, 1.0, 1e-12);
+  EXPECT_LT(std::abs(p["tensor"][0][1].get<double>()), 1e-12 * k);
+  EXPECT_LT(p["asymmetry"].get<double>(), 1e-12);
+  EXPECT_EQ(p["boundary_nodes"], 4 * 19);
+}
