@@ -5,6 +5,8 @@ set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+# The static libraries also go into the Python module (a shared object).
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release)
 endif()
@@ -42,6 +44,8 @@ endif()
 
 add_subdirectory(src)
 add_subdirectory(bench)
+add_subdirectory(python)  # the Python module (docs/python.md)
+install(TARGETS hfdem RUNTIME DESTINATION bin)
 
 enable_testing()
 add_subdirectory(tests)

@@ -5,7 +5,9 @@
 #                with io/flow_* (their case-file section and outputs)
 #   hfdem_lib  : particles, neighbour search, laws, integration, boundaries,
 #                coupling, the rest of io/ and the simulation driver
+#   hfdem_api  : api/ (commands, Session): what the command line and Python call
 #   hfdem      : the command-line app (app/) and the benchmarks (bench/)
+#   python/    : the Python module (pybind11), a face over hfdem_api
 file(GLOB HFDEM_BASE_SOURCES CONFIGURE_DEPENDS core/*.cpp io/case_reader.cpp)
 add_library(hfdem_base STATIC ${HFDEM_BASE_SOURCES})
 target_include_directories(hfdem_base PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
@@ -16,7 +18,7 @@ if(OpenMP_CXX_FOUND)
   target_link_libraries(hfdem_base PUBLIC OpenMP::OpenMP_CXX)
 endif()
 
-file(GLOB HFDEM_FLOW_SOURCES CONFIGURE_DEPENDS fractures/*.cpp flow/*.cpp io/flow_*.cpp)
+file(GLOB HFDEM_FLOW_SOURCES CONFIGURE_DEPENDS fractures/*.cpp flow/*.cpp io/flow_*.cpp api/flow_*.cpp)
 add_library(hfdem_flow STATIC ${HFDEM_FLOW_SOURCES})
 target_link_libraries(hfdem_flow PUBLIC hfdem_base Eigen3::Eigen PRIVATE hfdem_warnings)
 
@@ -27,8 +29,15 @@ list(FILTER HFDEM_SOURCES EXCLUDE REGEX "io/(case_reader|flow_[^/]*)\\.cpp$")
 add_library(hfdem_lib STATIC ${HFDEM_SOURCES})
 target_link_libraries(hfdem_lib PUBLIC hfdem_flow PRIVATE hfdem_warnings CGAL::CGAL)
 
+# hfdem_api: api/ (the commands and the Session, the one C++ API that the
+# command line and the Python module call; api/flow_* is in hfdem_flow).
+file(GLOB HFDEM_API_SOURCES CONFIGURE_DEPENDS api/*.cpp)
+list(FILTER HFDEM_API_SOURCES EXCLUDE REGEX "api/flow_[^/]*\\.cpp$")
+add_library(hfdem_api STATIC ${HFDEM_API_SOURCES})
+target_link_libraries(hfdem_api PUBLIC hfdem_lib PRIVATE hfdem_warnings)
+
 file(GLOB HFDEM_APP_SOURCES CONFIGURE_DEPENDS app/*.cpp ${PROJECT_SOURCE_DIR}/bench/bench_*.cpp)
 add_executable(hfdem ${HFDEM_APP_SOURCES})
 target_include_directories(hfdem PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(hfdem PRIVATE hfdem_lib CLI11::CLI11 hfdem_warnings)
+target_link_libraries(hfdem PRIVATE hfdem_api CLI11::CLI11 hfdem_warnings)
 set_target_properties(hfdem PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

@@ -294,6 +294,10 @@ std::string content_hash(const fs::path& f) {
 }
 }  // namespace
 
+namespace {
+CaseIdentity identity_of(YAML::Node root, const fs::path& base_dir);
+}  // namespace
+
 CaseIdentity case_identity(const std::string& case_path) {
   YAML::Node root;
   try {
@@ -301,10 +305,25 @@ CaseIdentity case_identity(const std::string& case_path) {
   } catch (const YAML::Exception& e) {
     throw InputError("", {case_path, 0, 0}, std::string("cannot read the case: ") + e.what());
   }
+  return identity_of(root, fs::path(case_path).parent_path());
+}
+
+CaseIdentity case_identity_of_text(const std::string& yaml, const std::string& base_dir) {
+  YAML::Node root;
+  try {
+    root.reset(YAML::Load(yaml));
+  } catch (const YAML::Exception& e) {
+    throw InputError("", {"<text>", 0, 0}, std::string("cannot read the case: ") + e.what());
+  }
+  return identity_of(root, base_dir);
+}
+
+namespace {
+CaseIdentity identity_of(YAML::Node root, const fs::path& base_dir) {
   if (root.IsMap()) root.remove("checkpoint");
   // The contents of the files the case names are part of the case.
   std::vector<std::pair<std::string, fs::path>> files;
-  files_named(root, "", fs::path(case_path).parent_path(), files);
+  files_named(root, "", base_dir, files);
   if (root.IsMap() && !files.empty()) {
     YAML::Node contents(YAML::NodeType::Map);
     for (const auto& [key, file] : files) contents[key] = content_hash(file);
@@ -317,6 +336,7 @@ CaseIdentity case_identity(const std::string& case_path) {
   id.hash = fnv1a64(id.text.data(), id.text.size());
   return id;
 }
+}  // namespace
 
 std::string encode_checkpoint(const CaseIdentity& id, const Simulation& sim, const LoadingTest* test,
                               const RunProgress& prog, const RunWriter::State& output,

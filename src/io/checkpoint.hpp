@@ -30,6 +30,9 @@ struct CaseIdentity {
   std::uint64_t hash = 0;
 };
 CaseIdentity case_identity(const std::string& case_path);
+// The same of YAML text (a case given as text, e.g. a Python dict), whose
+// relative file paths start at base_dir.
+CaseIdentity case_identity_of_text(const std::string& yaml, const std::string& base_dir);
 
 // A checkpoint file, decoded.
 struct CheckpointState {

@@ -71,8 +71,15 @@ void build_lattice(BuiltCase& b, const CaseDocument& doc, bool has_fractures) {
 }  // namespace
 
 std::unique_ptr<BuiltCase> load_case(const std::string& path) {
+  return load_case(CaseDocument::from_file(path), path);
+}
+
+std::unique_ptr<BuiltCase> load_case_text(const std::string& yaml, const std::string& name) {
+  return load_case(CaseDocument::from_string(yaml, name), name);
+}
+
+std::unique_ptr<BuiltCase> load_case(CaseDocument doc, const std::string& path) {
   auto out = std::make_unique<BuiltCase>();
-  CaseDocument doc = CaseDocument::from_file(path);
   out->config = parse_case(doc);
   CaseNode root = doc.root();
   const bool lattice = root.has("lattice_flow");

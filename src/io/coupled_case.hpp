@@ -30,5 +30,11 @@ struct BuiltCase {
 
 // Throws InputError (with file, line, key path) for anything wrong.
 std::unique_ptr<BuiltCase> load_case(const std::string& path);
+// The same from YAML text; `name` stands for the file in messages, and
+// relative paths in the case start at the current folder.
+std::unique_ptr<BuiltCase> load_case_text(const std::string& yaml, const std::string& name);
+// The same from a parsed document; `path`: the case file (its folder is where
+// relative paths in the case start).
+std::unique_ptr<BuiltCase> load_case(CaseDocument doc, const std::string& path);
 
 }  // namespace hfdem

@@ -1,6 +1,5 @@
 #pragma once
-// The standalone network-flow run (`hfdem flow CASE.yaml --out DIR`) and the
-// parsers of the case-file sections it reads: units, domain, fluid,
+// The parsers of the case-file sections of a network-flow case: units, domain, fluid,
 // fractures, flow. Each section parser takes the CaseNode of its section so
 // that coupled cases reuse them. Keys, units and defaults: docs/flow.md.
 #include <iosfwd>
@@ -129,24 +128,6 @@ struct FlowProblem {
 // Throws InputError for a network without nodes, or without a fixed-pressure node.
 FlowProblem setup_flow_problem(const FlowCaseConfig& config);
 
-// `hfdem flow CASE --out DIR [--force]`: parse, build, solve, write
-// nodes.csv, segments.csv, network.vtp and flow_summary.json into out_dir,
-// print a mass-balance report. A case with a `transient:` section runs the
-// transient solve to its end time instead and also writes well_history.csv.
-// Returns 0, or 1 when the solver did not converge. Throws InputError for bad
-// input. `make_out_dir` is called once every input check has passed, before
-// anything is written: it makes out_dir (the app: io/run_folder.hpp, which
-// refuses an existing folder unless --force may replace it).
-int run_flow_command(const std::string& case_path, const std::string& out_dir,
-                     const std::function<void()>& make_out_dir);
-// The same, making out_dir with create_directories; an existing out_dir is
-// an InputError unless `force` (then written into, nothing removed).
-int run_flow_command(const std::string& case_path, const std::string& out_dir, bool force);
-
-// The transient run of a parsed case (config.transient set) into out_dir
-// (which must exist); prints a report to `os`. Returns 0, or 1 when a step did
-// not converge (the run stops there; what it has is written).
-int run_transient_flow(const FlowCaseConfig& config, FlowProblem& problem, const std::string& out_dir,
-                       std::ostream& os);
+// The run itself (`hfdem flow`, run_flow_command): api/flow_run.hpp.
 
 }  // namespace hfdem

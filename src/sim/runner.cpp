@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <stdexcept>
 
 namespace hfdem {
 
@@ -52,88 +53,114 @@ std::int64_t checkpoint_interval(const CaseConfig& c, const RunControl& rc) {
   return std::max<std::int64_t>(1, rc.max_steps / 10);
 }
 
-RunSummary run_case(const CaseConfig& c, Simulation& sim, RunObserver& obs, const RunOptions& opt) {
-  RunSummary out;
-  RunProgress prog;
-  prog.plan = plan_run(c, sim);
-  const RunControl& rc = prog.plan;
-  std::unique_ptr<LoadingTest> test;
-  if (c.test.type != "none") test = std::make_unique<LoadingTest>(c.test, sim);
-  out.columns = base_columns();
-  if (test)
-    for (const char* n : {"axial_strain", "lateral_strain"}) out.columns.push_back({n, dim::none});
-  if (test) {
-    out.columns.push_back({"axial_stress", dim::stress});
-    out.columns.push_back({"platen_force", dim::force});
+namespace {
+double now_seconds() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+}  // namespace
+
+RunLoop::RunLoop(const CaseConfig& c, Simulation& sim, RunObserver& obs, const RunOptions& opt)
+    : c_(c), sim_(sim), obs_(obs), opt_(opt) {
+  prog_.plan = plan_run(c, sim);
+  if (c.test.type != "none") test_ = std::make_unique<LoadingTest>(c.test, sim);
+  out_.columns = base_columns();
+  if (test_)
+    for (const char* n : {"axial_strain", "lateral_strain"}) out_.columns.push_back({n, dim::none});
+  if (test_) {
+    out_.columns.push_back({"axial_stress", dim::stress});
+    out_.columns.push_back({"platen_force", dim::force});
   }
-  obs.extra_columns(out.columns);
-  prog.energy.start(sim);
+  obs.extra_columns(out_.columns);
+  prog_.energy.start(sim);
   // A restart overwrites the state (and the progress) made from the built case.
-  const bool restarted = opt.checkpoints && opt.checkpoints->restore(sim, test.get(), prog);
-  prog.energy.prepare(sim);
-  const std::int64_t every = opt.checkpoints ? checkpoint_interval(c, rc) : 0;
-  std::int64_t saved_at = restarted ? sim.step_count : -1;
-  obs.begin(sim, out.columns);
-  auto t0 = std::chrono::steady_clock::now();
-  std::vector<double> row;
-  auto make_row = [&] {
-    base_row(sim, row);
-    if (test) {
-      const auto& q = test->last();
-      row.insert(row.end(), {q.axial_strain, q.lateral_strain, q.axial_stress, q.force});
-    }
-    obs.extra_values(sim, row);
-  };
-  make_row();
+  const bool restarted = opt.checkpoints && opt.checkpoints->restore(sim, test_.get(), prog_);
+  prog_.energy.prepare(sim);
+  every_ = opt.checkpoints ? checkpoint_interval(c, prog_.plan) : 0;
+  saved_at_ = restarted ? sim.step_count : -1;
+  obs.begin(sim, out_.columns);
+  t0_ = now_seconds();
+  row();
   if (!restarted) {
-    obs.sample(sim, row);
+    obs.sample(sim, row_);
     obs.snapshot(sim);
   }
-  bool done = false;
-  out.stop_reason = "reached the end of the run";
-  while (!done && sim.step_count < rc.max_steps) {
-    if (opt.stop && *opt.stop) {
-      out.interrupted = true;
-      break;
-    }
-    sim.step();
-    if (c.time.energy_check) prog.energy.after_step(sim);
-    if (test && test->after_step(sim)) {
-      done = true;
-      out.stop_reason = test->stop_reason();
-    }
-    const bool last = done || sim.step_count == rc.max_steps;
-    if (sim.step_count % rc.interval == 0 || last) {
-      make_row();
-      obs.sample(sim, row);
-      if (++prog.samples % rc.snapshot_every == 0 && !last) obs.snapshot(sim);
-      obs.progress(sim, static_cast<double>(sim.step_count) / static_cast<double>(rc.max_steps));
-    }
-    if (every > 0 && !last && sim.step_count % every == 0) {
-      opt.checkpoints->save(sim, test.get(), prog);
-      saved_at = sim.step_count;
-    }
-    if (opt.kill_at_step > 0 && sim.step_count == opt.kill_at_step) std::raise(SIGKILL);
+  out_.stop_reason = "reached the end of the run";
+}
+
+const std::vector<double>& RunLoop::row() {
+  base_row(sim_, row_);
+  if (test_) {
+    const auto& q = test_->last();
+    row_.insert(row_.end(), {q.axial_strain, q.lateral_strain, q.axial_stress, q.force});
   }
-  if (out.interrupted) {
+  obs_.extra_values(sim_, row_);
+  return row_;
+}
+
+bool RunLoop::step(bool past_end) {
+  const RunControl& rc = prog_.plan;
+  if (finished_ || out_.interrupted || done_ || (!past_end && sim_.step_count >= rc.max_steps)) return false;
+  if (opt_.stop && *opt_.stop) {
+    out_.interrupted = true;
+    return false;
+  }
+  sim_.step();
+  if (c_.time.energy_check) prog_.energy.after_step(sim_);
+  if (test_ && test_->after_step(sim_)) {
+    done_ = true;
+    out_.stop_reason = test_->stop_reason();
+  }
+  const bool last = done_ || sim_.step_count == rc.max_steps;
+  if (sim_.step_count % rc.interval == 0 || last) {
+    row();
+    obs_.sample(sim_, row_);
+    if (++prog_.samples % rc.snapshot_every == 0 && !last) obs_.snapshot(sim_);
+    obs_.progress(sim_, static_cast<double>(sim_.step_count) / static_cast<double>(rc.max_steps));
+  }
+  if (every_ > 0 && !last && sim_.step_count % every_ == 0 && sim_.step_count < rc.max_steps) {
+    opt_.checkpoints->save(sim_, test_.get(), prog_);
+    saved_at_ = sim_.step_count;
+  }
+  if (opt_.kill_at_step > 0 && sim_.step_count == opt_.kill_at_step) std::raise(SIGKILL);
+  return true;
+}
+
+RunSummary RunLoop::finish() {
+  if (finished_) throw std::logic_error("RunLoop::finish called twice");
+  finished_ = true;
+  const RunControl& rc = prog_.plan;
+  if (out_.interrupted) {
     // The state at a step boundary: a checkpoint to continue from, no extra
     // series row or snapshot (a restart then gives the uninterrupted outputs).
-    out.stop_reason = "interrupted";
-    if (opt.checkpoints && saved_at != sim.step_count) opt.checkpoints->save(sim, test.get(), prog);
-    make_row();
+    out_.stop_reason = "interrupted";
+    if (opt_.checkpoints && saved_at_ != sim_.step_count) opt_.checkpoints->save(sim_, test_.get(), prog_);
+    row();
   } else {
-    if (!done && test && sim.step_count >= rc.max_steps) out.stop_reason = "reached the step limit before the test ended";
-    obs.snapshot(sim);
+    if (!done_ && test_ && sim_.step_count >= rc.max_steps)
+      out_.stop_reason = "reached the step limit before the test ended";
+    obs_.snapshot(sim_);
   }
-  out.steps = sim.step_count;
-  out.time = sim.time;
-  out.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  out.final_row = row;
-  if (test) {
-    out.results = test->results();
-    out.curve = test->curve();
+  return summary();
+}
+
+RunSummary RunLoop::summary() const {
+  RunSummary s = out_;
+  s.steps = sim_.step_count;
+  s.time = sim_.time;
+  s.wall_seconds = now_seconds() - t0_;
+  s.final_row = row_;
+  if (test_) {
+    s.results = test_->results();
+    s.curve = test_->curve();
   }
-  return out;
+  return s;
+}
+
+RunSummary run_case(const CaseConfig& c, Simulation& sim, RunObserver& obs, const RunOptions& opt) {
+  RunLoop loop(c, sim, obs, opt);
+  while (loop.step()) {
+  }
+  return loop.finish();
 }
 
 }  // namespace hfdem

@@ -90,6 +90,53 @@ struct RunOptions {
   std::int64_t kill_at_step = 0;
 };
 
+// The run loop, one step at a time: run_case is `RunLoop l(...); while
+// (l.step()) {} return l.finish();`. The Python module (python/) drives the
+// same loop, so a run stepped from Python is the command line's run, step for
+// step. The constructor makes the plan and the loading test, restores a
+// checkpoint (opt.checkpoints), and writes the initial sample and snapshot.
+class RunLoop {
+ public:
+  RunLoop(const CaseConfig& c, Simulation& sim, RunObserver& obs, const RunOptions& opt = {});
+  // One step of the loop (the step, the energy check, the test, the series
+  // row, snapshot and checkpoint of that step). Returns false, without a
+  // step, once the run has ended: the test stopped it, the plan's last step
+  // is done (unless `past_end`: then it steps on, with no checkpoints), or
+  // opt.stop is set (interrupted).
+  bool step(bool past_end = false);
+  // The run has ended: finished, interrupted, the test stopped it, or the plan's steps are done.
+  bool ended() const {
+    return finished_ || out_.interrupted || done_ || sim_.step_count >= prog_.plan.max_steps;
+  }
+  bool finished() const { return finished_; }
+  // The summary (and, unless interrupted, the final snapshot; interrupted:
+  // a checkpoint of this step). Once.
+  RunSummary finish();
+  // The summary of the run so far (steps, time, the last series row, the
+  // test's results), without ending it.
+  RunSummary summary() const;
+
+  const RunProgress& progress() const { return prog_; }
+  const LoadingTest* test() const { return test_.get(); }
+  LoadingTest* test() { return test_.get(); }
+  const std::vector<SeriesColumn>& columns() const { return out_.columns; }
+  // The series row of the current state (as the loop writes it).
+  const std::vector<double>& row();
+
+ private:
+  const CaseConfig& c_;
+  Simulation& sim_;
+  RunObserver& obs_;
+  RunOptions opt_;
+  RunSummary out_;
+  RunProgress prog_;
+  std::unique_ptr<LoadingTest> test_;
+  std::int64_t every_ = 0, saved_at_ = -1;
+  bool done_ = false, finished_ = false;
+  std::vector<double> row_;
+  double t0_ = 0;
+};
+
 // Runs to the end. Throws PhysicsError when the state becomes unphysical
 // (non-finite, a particle moving more than its radius in one step, or with
 // c.time.energy_check the kinetic energy above what the loads put in).

@@ -16,6 +16,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "api/flow_run.hpp"
 #include "io/flow_case.hpp"
 #include "io/flow_output.hpp"
 #include "flow_case_test_util.hpp"

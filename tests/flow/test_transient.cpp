@@ -22,6 +22,7 @@
 #include "flow/steady_flow.hpp"
 #include "flow/transient.hpp"
 #include "flow_test_util.hpp"
+#include "api/flow_run.hpp"
 #include "io/flow_case.hpp"
 
 using namespace hfdem;

@@ -1,4 +1,4 @@
-#include "app/progress.hpp"
+#include "api/progress.hpp"
 
 #include <unistd.h>
 

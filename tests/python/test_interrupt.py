@@ -1,0 +1,47 @@
+"""Ctrl-C: stepping from Python stops at a step boundary with
+KeyboardInterrupt and the simulation goes on; hfdem.run stops as the command
+line does (a checkpoint and summary.json first), then raises KeyboardInterrupt."""
+import json
+import os
+import signal
+import threading
+
+import numpy as np
+import pytest
+import yaml
+
+from conftest import SMALL
+
+
+def sigint_after(seconds):
+    t = threading.Timer(seconds, lambda: os.kill(os.getpid(), signal.SIGINT))
+    t.start()
+    return t
+
+
+def test_ctrl_c_while_stepping(hfdem):
+    sim = hfdem.load_case(SMALL)
+    sigint_after(0.5)
+    with pytest.raises(KeyboardInterrupt):
+        sim.step(10**9)  # ~hours: only the signal ends it
+    n = sim.step_count
+    assert 0 < n < 10**9
+    assert np.all(np.isfinite(sim.particles.x))
+    # The simulation goes on, one step at a time, from the step it stopped at.
+    assert sim.step(3) == 3 and sim.step_count == n + 3
+
+
+def test_ctrl_c_in_hfdem_run(hfdem, tmp_path):
+    case = yaml.safe_load(SMALL.read_text())
+    case["time"] = {"steps": 10**8}
+    path = tmp_path / "long.yaml"
+    path.write_text(yaml.safe_dump(case))
+    sigint_after(1.0)
+    with pytest.raises(KeyboardInterrupt):
+        hfdem.run(path, tmp_path / "out", quiet=True)
+    summary = json.loads((tmp_path / "out" / "summary.json").read_text())
+    assert summary["stop_reason"] == "interrupted"
+    cks = list((tmp_path / "out" / "checkpoints").glob("step_*.chk"))
+    assert len(cks) == 1 and int(cks[0].stem[5:]) == summary["steps"]
+    # Python's own SIGINT handler is back: a second Ctrl-C is a KeyboardInterrupt again.
+    assert signal.getsignal(signal.SIGINT) is signal.default_int_handler
