@@ -145,6 +145,7 @@ int run_command(const std::string& path, std::string out, bool force, bool quiet
   opt.stop = &g_stop_signal;
   if (const char* k = std::getenv("HFDEM_TEST_KILL_AT_STEP")) opt.kill_at_step = std::atoll(k);
   RunSummary s;
+  g_stop_signal = 0;  // a process may run several (the Python module)
   {
     StopSignals signals;
     try {

@@ -23,3 +23,12 @@ add_test(NAME python.example_cyclic_loading
                  --out ${CMAKE_CURRENT_BINARY_DIR}/example_cyclic)
 set_tests_properties(python.example_cyclic_loading PROPERTIES LABELS python
   ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;OMP_NUM_THREADS=1;MPLBACKEND=Agg")
+
+# `cmake --install` into a private prefix: the installed package imports and
+# builds a case without the build tree on PYTHONPATH (Debian's python3 looks
+# in <prefix>/lib/python3.X/dist-packages for prefix /usr/local).
+add_test(NAME python.install
+         COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DPREFIX=${CMAKE_CURRENT_BINARY_DIR}/install
+                 -DPYTHON=${Python3_EXECUTABLE} -DINSTALL_DIR=${HFDEM_PYTHON_INSTALL_DIR}
+                 -DCASE=${PROJECT_SOURCE_DIR}/tests/cli/valid_small.yaml -P ${CMAKE_CURRENT_SOURCE_DIR}/install_test.cmake)
+set_tests_properties(python.install PROPERTIES LABELS python)

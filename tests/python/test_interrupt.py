@@ -43,5 +43,12 @@ def test_ctrl_c_in_hfdem_run(hfdem, tmp_path):
     assert summary["stop_reason"] == "interrupted"
     cks = list((tmp_path / "out" / "checkpoints").glob("step_*.chk"))
     assert len(cks) == 1 and int(cks[0].stem[5:]) == summary["steps"]
-    # Python's own SIGINT handler is back: a second Ctrl-C is a KeyboardInterrupt again.
-    assert signal.getsignal(signal.SIGINT) is signal.default_int_handler
+    # Python's own SIGINT handler is back at the C level (hfdem.run's is
+    # one-shot: without the restore this SIGINT would kill the process).
+    sim = hfdem.load_case(SMALL)
+    sigint_after(0.3)
+    with pytest.raises(KeyboardInterrupt):
+        sim.step(10**9)
+    # The next run in the same process is not stopped by the last one's signal.
+    assert hfdem.run(SMALL, tmp_path / "next", quiet=True) == 0
+    assert json.loads((tmp_path / "next" / "summary.json").read_text())["steps"] == 50
