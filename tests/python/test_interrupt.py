@@ -50,5 +50,9 @@ def test_ctrl_c_in_hfdem_run(hfdem, tmp_path):
     with pytest.raises(KeyboardInterrupt):
         sim.step(10**9)
     # The next run in the same process is not stopped by the last one's signal.
-    assert hfdem.run(SMALL, tmp_path / "next", quiet=True) == 0
+    try:
+        rc = hfdem.run(SMALL, tmp_path / "next", quiet=True)
+    except KeyboardInterrupt:
+        pytest.fail("the next hfdem.run was stopped by the last run's signal")
+    assert rc == 0
     assert json.loads((tmp_path / "next" / "summary.json").read_text())["steps"] == 50
