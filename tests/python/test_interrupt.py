@@ -56,3 +56,26 @@ def test_ctrl_c_in_hfdem_run(hfdem, tmp_path):
         pytest.fail("the next hfdem.run was stopped by the last run's signal")
     assert rc == 0
     assert json.loads((tmp_path / "next" / "summary.json").read_text())["steps"] == 50
+
+
+def test_gil_is_released_while_stepping(hfdem):
+    """Another Python thread runs while the engine steps. Without the release
+    it would run only between the ~50 ms chunks of step(): a median gap of
+    about 50 ms between its ticks; with it, ~1 ms sleeps (a few ms on a busy machine)."""
+    import time
+    sim = hfdem.load_case(SMALL)
+    stamps, stop = [], threading.Event()
+
+    def tick():
+        while not stop.is_set():
+            stamps.append(time.perf_counter())
+            time.sleep(0.001)
+
+    t = threading.Thread(target=tick)
+    t.start()
+    sim.step(20000)  # about half a second
+    stop.set()
+    t.join()
+    gaps = np.diff(stamps)
+    assert len(stamps) >= 30
+    assert np.median(gaps) < 0.02, (len(stamps), np.median(gaps))
