@@ -1,4 +1,4 @@
-// Console output of a run (app/progress.hpp): a message written while the
+// Console output of a run (api/progress.hpp): a message written while the
 // progress bar is drawn starts a line of its own instead of running into
 // the bar.
 #include <gtest/gtest.h>
@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "app/progress.hpp"
+#include "api/progress.hpp"
 
 using namespace hfdem;
 
