@@ -21,7 +21,7 @@ add_library(hfdem_flow STATIC ${HFDEM_FLOW_SOURCES})
 target_link_libraries(hfdem_flow PUBLIC hfdem_base Eigen3::Eigen PRIVATE hfdem_warnings)
 
 file(GLOB HFDEM_SOURCES CONFIGURE_DEPENDS
-  particles/*.cpp neighbor/*.cpp contact/*.cpp bond/*.cpp integrate/*.cpp
+  particles/*.cpp neighbor/*.cpp genesis/*.cpp contact/*.cpp bond/*.cpp integrate/*.cpp
   boundary/*.cpp coupling/*.cpp sim/*.cpp io/*.cpp)
 list(FILTER HFDEM_SOURCES EXCLUDE REGEX "io/(case_reader|flow_[^/]*)\\.cpp$")
 add_library(hfdem_lib STATIC ${HFDEM_SOURCES})

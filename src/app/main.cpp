@@ -19,6 +19,7 @@
 #include "io/checkpoint.hpp"
 #include "io/coupled_case.hpp"
 #include "io/flow_case.hpp"
+#include "io/pack_command.hpp"
 #include "io/run_folder.hpp"
 #include "io/run_output.hpp"
 #include "sim/setup.hpp"
@@ -180,6 +181,23 @@ int cmd_plot(const std::string& dir) {
   return rc == 0 ? 0 : 1;
 }
 
+// `hfdem pack CASE.yaml [--out DIR] [--force]` (io/pack_command).
+struct PackCommand {
+  std::string case_path, out_dir;
+  bool force = false;
+  CLI::App* sub = nullptr;
+  void add(CLI::App& app) {
+    sub = app.add_subcommand("pack", "genesis: a dense random bonded assembly of the case's particles (packing: genesis)");
+    sub->add_option("case", case_path, "case file (YAML)")->required();
+    sub->add_option("--out", out_dir, "output folder (default: runs/<case name>_pack)");
+    sub->add_flag("--force", force, "replace an existing folder of hfdem's");
+  }
+  int run() {
+    if (out_dir.empty()) out_dir = "runs/" + std::filesystem::path(case_path).stem().string() + "_pack";
+    return run_pack_command(case_path, out_dir, force);
+  }
+};
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -229,6 +247,9 @@ int main(int argc, char** argv) {
   bench_flow->add_flag("--stochastic", stochastic, "a stochastic network instead of a regular grid");
   bench_flow->add_option("--repeats", repeats, "warm solves per size")->check(CLI::PositiveNumber);
 
+  PackCommand pack;
+  pack.add(app);
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -241,6 +262,7 @@ int main(int argc, char** argv) {
       return cmd_run(case_path, out_dir, force, quiet, restart);
     }
     if (*check) return cmd_check(case_path);
+    if (*pack.sub) return pack.run();
     if (*flow) {
       if (out_dir.empty()) out_dir = "runs/" + std::filesystem::path(case_path).stem().string();
       RunFolder folder;  // made after the case's checks, locked while the flow runs

@@ -7,6 +7,8 @@
 #include <string>
 #include <utility>
 
+#include "io/assembly_file.hpp"
+
 namespace hfdem {
 
 namespace {
@@ -31,9 +33,67 @@ Bounds parse_bounds(const CaseNode& n, const std::string& key, Bounds fallback) 
   return {v[0], v[1]};
 }
 
+void parse_genesis(const CaseNode& n, CaseConfig& c) {
+  auto& pk = c.packing;
+  pk.size = n.vec3_or("size", {}, dim::length);
+  n.require_positive("size", pk.size.x);
+  n.require_positive("size", pk.size.y);
+  if (c.dim == Dim::three) n.require_positive("size", pk.size.z);
+  if (n.has("radii") == n.has("size_fractions"))
+    n.fail("a genesis packing takes either 'radii: [R_min, R_max]' or 'size_fractions'");
+  if (n.has("radii")) {
+    const auto r = n.numbers("radii", dim::length);
+    if (r.size() != 2 || !(r[0] > 0) || r[1] < r[0]) n.fail_key("radii", "expected [R_min, R_max] with 0 < R_min <= R_max");
+    pk.size_classes = {{r[0], r[1], 1.0}};
+  } else {
+    auto list = n.child("size_fractions");
+    if (!list.is_sequence() || list.items().empty())
+      n.fail_key("size_fractions", "expected a list of {radii: [R_lo, R_hi], fraction: F}");
+    double total = 0;
+    for (const auto& item : list.items()) {
+      const auto r = item.numbers("radii", dim::length);
+      if (r.size() != 2 || !(r[0] > 0) || r[1] < r[0])
+        item.fail_key("radii", "expected [R_lo, R_hi] with 0 < R_lo <= R_hi");
+      const double f = item.number("fraction");
+      item.require_positive("fraction", f);
+      pk.size_classes.push_back({r[0], r[1], f});
+      total += f;
+    }
+    if (std::abs(total - 1) > 1e-6) n.fail_key("size_fractions", "the volume fractions must add up to 1 (they add up to " + count_text(total) + ")");
+  }
+  double rmax = 0, rmin = 1e300;
+  for (const auto& k : pk.size_classes) rmax = std::max(rmax, k.r_hi), rmin = std::min(rmin, k.r_lo);
+  pk.radius = 0.5 * (rmin + rmax);
+  if (pk.size.x < 4 * rmax || pk.size.y < 4 * rmax || (c.dim == Dim::three && pk.size.z < 4 * rmax))
+    n.fail_key("size", "each side must hold two of the largest particles (4 R_max = " + count_text(4 * rmax) + ")");
+  const bool two = c.dim == Dim::two;
+  const double vol = pk.size.x * pk.size.y * (two ? 1.0 : pk.size.z);
+  const double count = vol / (two ? std::numbers::pi * rmin * rmin : 4.0 / 3.0 * std::numbers::pi * rmin * rmin * rmin);
+  if (!(count <= kMaxParticles))
+    n.fail_key("size", "this size and these radii give up to " + count_text(count) + " particles; the limit is " +
+                           count_text(kMaxParticles));
+  pk.isotropic_stress = n.number_or("isotropic_stress", 0.0, dim::stress);
+  n.require_nonnegative("isotropic_stress", pk.isotropic_stress);
+  pk.bond_gap = n.number_or("bond_gap", 1e-3);
+  n.require_range("bond_gap", pk.bond_gap, 0, 0.5);
+  pk.relax_locked_in = n.boolean_or("relax_locked_in", false);
+}
+
 void parse_particles(const CaseNode& n, CaseConfig& c) {
   auto& pk = c.packing;
-  pk.type = n.choice_or("packing", {"hex", "fcc", "random"}, c.dim == Dim::two ? "hex" : "fcc");
+  if (n.has("from")) {
+    for (const char* k : {"packing", "radius", "radius_range", "size", "shape", "hole"})
+      if (n.has(k)) n.fail_key(k, "a packing read 'from:' a file takes no other particle keys");
+    pk.type = "file";
+    pk.from = n.string("from");
+    pk.assembly = std::make_shared<const Assembly>(read_assembly_for_case(n, "from", c.dim));
+    return;
+  }
+  pk.type = n.choice_or("packing", {"hex", "fcc", "random", "genesis"}, c.dim == Dim::two ? "hex" : "fcc");
+  if (pk.type == "genesis") {
+    parse_genesis(n, c);
+    return;
+  }
   if (c.dim == Dim::two && pk.type == "fcc") n.fail_key("packing", "fcc is a 3-D packing; use hex in 2-D");
   if (c.dim == Dim::three && pk.type == "hex") n.fail_key("packing", "hex is a 2-D packing; use fcc in 3-D");
   pk.radius = n.number_or("radius", 0.5, dim::length);

@@ -30,7 +30,7 @@ const std::regex& top_level_names() {
   static const std::regex r(
       R"((\.hfdem-run|series\.csv|stress_strain\.csv|(particles|bonds|network|lattice)\.pvd|summary\.json|)"
       R"(case\.resolved\.yaml|hfdem\.log|nodes\.csv|segments\.csv|network\.vtp|fractures\.vtp|)"
-      R"(flow_summary\.json|well_history\.csv)(\.tmp)?)");
+      R"(flow_summary\.json|well_history\.csv|assembly\.hfa|assembly\.vtu)(\.tmp)?)");
   return r;
 }
 const std::regex& sub_names(const std::string& folder) {

@@ -2,9 +2,7 @@
 // Packings: where particles go and how big they are, before any physics.
 //   hex_lattice   2-D hexagonal (triangular) lattice, spacing = 2R
 //   fcc_lattice   3-D face-centred cubic (close-packed) block, spacing = 2R
-//   random_dense  dense random packing in a box by radius expansion
-//                 (PFC's genesis: random non-overlapping seeds at reduced
-//                 size, grown and relaxed with repulsive contacts)
+// (The random packings run the neighbour search: genesis/genesis.hpp.)
 #include <cstdint>
 #include <vector>
 
@@ -20,15 +18,11 @@ struct Sphere {
 
 std::vector<Sphere> hex_lattice(int nx, int ny, double radius, const Vec3& origin = {});
 std::vector<Sphere> fcc_lattice(int nx, int ny, int nz, double radius, const Vec3& origin = {});
-// Dense random packing of spheres with radii uniform in [rmin, rmax] filling
-// the box [lo, hi] (z ignored in 2-D) to the target solid fraction.
-std::vector<Sphere> random_dense(Dim d, const Vec3& lo, const Vec3& hi, double rmin, double rmax,
-                                 double target_fraction, Rng& rng);
 
 // Puts the spheres in memory order of the cells of a grid of the given
 // size (Morton / Z order of the cells, stable inside a cell), so that
 // neighbours sit close in memory: the interaction loops then read their
-// particles from nearby cache lines. random_dense returns its spheres in
+// particles from nearby cache lines. genesis/ returns its spheres in
 // this order (cell = 2 rmax); the lattices are generated in row order,
 // which is already local.
 void sort_by_cell(std::vector<Sphere>& s, double cell);

@@ -4,12 +4,14 @@
 // benchmarks. Physics code takes these plain numbers, never parser objects.
 #include <array>
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "bond/parallel_bond.hpp"
 #include "boundary/walls.hpp"
 #include "core/units.hpp"
+#include "genesis/genesis.hpp"
 #include "particles/particles.hpp"
 
 namespace hfdem {
@@ -17,7 +19,7 @@ namespace hfdem {
 using Bounds = std::array<double, 2>;  // uniform perturbation factors [lo, hi]
 
 struct PackingConfig {
-  std::string type = "hex";     // hex | fcc | random
+  std::string type = "hex";     // hex | fcc | random | genesis | file (from:)
   int nx = 10, ny = 10, nz = 1;  // lattice counts
   double radius = 0.5;          // mean radius [length]
   Bounds radius_factor{1, 1};   // radius perturbation (paper: 0.94-1.06)
@@ -29,6 +31,14 @@ struct PackingConfig {
   // hole_centre (x, y) are left out. 0: none.
   double hole_radius = 0;       // [length]
   Vec3 hole_centre{};           // [length]
+  // packing: genesis (genesis/genesis.hpp): size classes, sigma_0, bond gap.
+  std::vector<SizeClass> size_classes;  // [length], volume fractions
+  double isotropic_stress = 0;  // sigma_0 [stress]; 0: 1e-4 x material modulus
+  double bond_gap = 1e-3;       // bonds where gap < bond_gap * min(R) [-]
+  bool relax_locked_in = false;
+  // from: FILE, an assembly written by `hfdem pack` (io/assembly_file).
+  std::string from;
+  std::shared_ptr<const Assembly> assembly;
 };
 
 struct BondConfig {

@@ -4,10 +4,11 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <memory>
 
 #include "contact/micro_params.hpp"
 #include "core/error.hpp"
-#include "particles/packing.hpp"
+#include "genesis/genesis.hpp"
 #include "sim/protocol.hpp"
 
 namespace hfdem {
@@ -53,6 +54,46 @@ std::vector<Sphere> make_packing(const CaseConfig& c, Rng& rng) {
 
 }  // namespace
 
+GenesisConfig genesis_config(const CaseConfig& c) {
+  GenesisConfig g;
+  g.dim = c.dim;
+  g.size = c.packing.size;
+  g.sizes = c.packing.size_classes;
+  g.modulus = c.material.modulus;
+  g.isotropic_stress = c.packing.isotropic_stress > 0 ? c.packing.isotropic_stress : 1e-4 * c.material.modulus;
+  g.bond_gap = c.packing.bond_gap;
+  g.relax_locked_in = c.packing.relax_locked_in;
+  g.seed = c.seed;
+  return g;
+}
+
+namespace {
+
+// A parallel bond between particles i and j with reference length d.
+void add_bond(Simulation& sim, const BondConfig& bc, double contact_modulus, Rng& rng, std::uint32_t i,
+              std::uint32_t j, double d) {
+  auto& p = sim.particles;
+  const double ri = p.radius[i], rj = p.radius[j];
+  // The bond modulus carries each particle's perturbation of E.
+  const double ei = bc.modulus * p.modulus[i] / contact_modulus;
+  const double ej = bc.modulus * p.modulus[j] / contact_modulus;
+  const double kn = bond_normal_stiffness(ri, rj, ei, ej);
+  const double rb = bc.radius_multiplier * std::min(ri, rj);
+  const SectionProperties sp = section(p.dim, rb);
+  BondLimits lim{bc.criterion, bc.tension * draw(rng, bc.limit_factor), bc.shear * draw(rng, bc.limit_factor)};
+  sim.bonds.add(i, j, kn, kn / bc.stiffness_ratio, d, BondSection{sp.A, sp.I, sp.J, rb}, lim);
+}
+
+// The bonds of an assembly (genesis or file): its pairs and reference lengths.
+std::size_t form_listed_bonds(Simulation& sim, const BondConfig& bc, double contact_modulus, Rng& rng,
+                              const Assembly& a) {
+  if (!bc.enabled) return 0;
+  for (std::size_t b = 0; b < a.bi.size(); ++b) add_bond(sim, bc, contact_modulus, rng, a.bi[b], a.bj[b], a.length[b]);
+  return a.bi.size();
+}
+
+}  // namespace
+
 std::size_t form_bonds(Simulation& sim, const BondConfig& bc, double contact_modulus, Rng& rng) {
   auto& p = sim.particles;
   if (!bc.enabled || p.size() == 0) return 0;
@@ -66,14 +107,7 @@ std::size_t form_bonds(Simulation& sim, const BondConfig& bc, double contact_mod
     double d = norm(p.x[j] - p.x[i]);
     double ri = p.radius[i], rj = p.radius[j];
     if (d - ri - rj >= bc.gap_tolerance * std::min(ri, rj)) continue;
-    // The bond modulus carries each particle's perturbation of E.
-    double ei = bc.modulus * p.modulus[i] / contact_modulus;
-    double ej = bc.modulus * p.modulus[j] / contact_modulus;
-    double kn = bond_normal_stiffness(ri, rj, ei, ej);
-    double rb = bc.radius_multiplier * std::min(ri, rj);
-    SectionProperties sp = section(p.dim, rb);
-    BondLimits lim{bc.criterion, bc.tension * draw(rng, bc.limit_factor), bc.shear * draw(rng, bc.limit_factor)};
-    sim.bonds.add(i, j, kn, kn / bc.stiffness_ratio, d, BondSection{sp.A, sp.I, sp.J, rb}, lim);
+    add_bond(sim, bc, contact_modulus, rng, i, j, d);
     ++formed;
   }
   return formed;
@@ -142,9 +176,23 @@ SetupReport build_simulation(const CaseConfig& case_in, Simulation& sim, const A
   auto& p = sim.particles;
   p.dim = c.dim;
   const auto& mat = c.material;
-  for (const auto& q : make_packing(c, rng)) {
-    double E = mat.modulus * draw(rng, mat.modulus_factor);
-    p.add(static_cast<std::int64_t>(p.size()), q.x, q.r, mat.density, E, mat.friction);
+  // Genesis and file packings carry their own bonds (and ids).
+  std::shared_ptr<const Assembly> assembly = c.packing.assembly;
+  if (c.packing.type == "genesis") {
+    GenesisReport gr;
+    assembly = std::make_shared<const Assembly>(run_genesis(genesis_config(c), &gr));
+    rep.genesis_seconds = gr.seconds;
+  }
+  if (assembly) {
+    for (std::size_t k = 0; k < assembly->s.size(); ++k) {
+      double E = mat.modulus * draw(rng, mat.modulus_factor);
+      p.add(assembly->id[k], assembly->s[k].x, assembly->s[k].r, mat.density, E, mat.friction);
+    }
+  } else {
+    for (const auto& q : make_packing(c, rng)) {
+      double E = mat.modulus * draw(rng, mat.modulus_factor);
+      p.add(static_cast<std::int64_t>(p.size()), q.x, q.r, mat.density, E, mat.friction);
+    }
   }
   if (p.size() == 0) throw InputError("particles", {}, "the packing holds no particle; check its size");
   if (c.packing.type == "random") {
@@ -179,7 +227,9 @@ SetupReport build_simulation(const CaseConfig& case_in, Simulation& sim, const A
 
   if (c.consolidation.enabled) rep.consolidation_steps = consolidate(c.consolidation, sim, rep);
 
-  rep.bonds_formed = form_bonds(sim, mat.bond, mat.modulus, rng);
+  // A consolidated assembly has moved: its listed bonds would no longer sit at contacts.
+  rep.bonds_formed = assembly && !c.consolidation.enabled ? form_listed_bonds(sim, mat.bond, mat.modulus, rng, *assembly)
+                                                          : form_bonds(sim, mat.bond, mat.modulus, rng);
   if (after_bonds) rep.bonds_cut = after_bonds(sim);
   sim.tractions = make_boundary_tractions(p, c.boundary_stress, c.boundary_band, sim.walls.thickness);
   sim.initialise();

@@ -19,6 +19,7 @@ struct SetupReport {
   std::size_t bonds_cut = 0;  // removed by after_bonds (fractures)
   std::int64_t consolidation_steps = 0;
   double solid_fraction = 0;  // achieved, for random packings
+  double genesis_seconds = 0; // packing: genesis
   std::vector<std::string> warnings;
 };
 
@@ -26,6 +27,8 @@ struct SetupReport {
 // modulus is bc.modulus times the particles' perturbation of E
 // (p.modulus / contact_modulus).
 std::size_t form_bonds(Simulation& sim, const BondConfig& bc, double contact_modulus, Rng& rng);
+// The genesis of a case's `packing: genesis` (sigma_0 defaults to 1e-4 x the material modulus).
+GenesisConfig genesis_config(const CaseConfig& c);
 
 // Called once bonds are formed and before the time step is chosen (the
 // coupled set-up cuts the bonds that natural fractures cross here).

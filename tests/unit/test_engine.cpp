@@ -5,7 +5,7 @@
 #include <numbers>
 
 #include "contact/micro_params.hpp"
-#include "particles/packing.hpp"
+#include "genesis/genesis.hpp"
 #include "io/checkpoint.hpp"
 #include "sim/setup.hpp"
 
