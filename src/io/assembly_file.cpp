@@ -134,10 +134,11 @@ Assembly read_assembly(const std::string& path) {
   return a;
 }
 
-Assembly read_assembly_for_case(const CaseNode& n, const std::string& key, Dim expected) {
+Assembly read_assembly_for_case(const CaseNode& n, const std::string& key, Dim expected, std::string* resolved) {
   std::filesystem::path f = n.string(key);
   const std::string case_file = n.mark().file;
   if (f.is_relative() && !case_file.empty()) f = std::filesystem::path(case_file).parent_path() / f;
+  if (resolved) *resolved = std::filesystem::absolute(f).lexically_normal().string();
   Assembly a;
   try {
     a = read_assembly(f.string());

@@ -85,8 +85,7 @@ void parse_particles(const CaseNode& n, CaseConfig& c) {
     for (const char* k : {"packing", "radius", "radius_range", "size", "shape", "hole"})
       if (n.has(k)) n.fail_key(k, "a packing read 'from:' a file takes no other particle keys");
     pk.type = "file";
-    pk.from = n.string("from");
-    pk.assembly = std::make_shared<const Assembly>(read_assembly_for_case(n, "from", c.dim));
+    pk.assembly = std::make_shared<const Assembly>(read_assembly_for_case(n, "from", c.dim, &pk.from));
     return;
   }
   pk.type = n.choice_or("packing", {"hex", "fcc", "random", "genesis"}, c.dim == Dim::two ? "hex" : "fcc");

@@ -351,6 +351,30 @@ void RunWriter::finish(const Simulation& sim, const RunSummary& s, const SetupRe
   }
 }
 
+namespace {
+
+// The `particles` keys of a genesis packing or of one read from a file.
+void resolved_genesis_particles(YAML::Emitter& e, const PackingConfig& pk) {
+  if (pk.type == "file") {
+    e << YAML::Key << "from" << YAML::Value << pk.from;
+    return;
+  }
+  e << YAML::Key << "packing" << YAML::Value << "genesis";
+  e << YAML::Key << "size" << YAML::Value << YAML::Flow << YAML::BeginSeq << pk.size.x << pk.size.y << pk.size.z
+    << YAML::EndSeq;
+  e << YAML::Key << "size_fractions" << YAML::Value << YAML::BeginSeq;
+  for (const auto& k : pk.size_classes) {
+    e << YAML::Flow << YAML::BeginMap << YAML::Key << "radii" << YAML::Value << YAML::Flow << YAML::BeginSeq << k.r_lo
+      << k.r_hi << YAML::EndSeq << YAML::Key << "fraction" << YAML::Value << k.fraction << YAML::EndMap;
+  }
+  e << YAML::EndSeq;
+  e << YAML::Key << "isotropic_stress" << YAML::Value << pk.isotropic_stress;
+  e << YAML::Key << "bond_gap" << YAML::Value << pk.bond_gap;
+  e << YAML::Key << "relax_locked_in" << YAML::Value << pk.relax_locked_in;
+}
+
+}  // namespace
+
 std::string resolved_case_yaml(const CaseConfig& c) {
   YAML::Emitter e;
   e.SetDoublePrecision(12);
@@ -362,6 +386,9 @@ std::string resolved_case_yaml(const CaseConfig& c) {
   e << YAML::Key << "dimension" << YAML::Value << static_cast<int>(c.dim);
   e << YAML::Key << "units" << YAML::Value << c.units;
   e << YAML::Key << "particles" << YAML::Value << YAML::BeginMap;
+  if (c.packing.type == "genesis" || c.packing.type == "file") {
+    resolved_genesis_particles(e, c.packing);
+  } else {
   e << YAML::Key << "packing" << YAML::Value << c.packing.type;
   e << YAML::Key << "nx" << YAML::Value << c.packing.nx << YAML::Key << "ny" << YAML::Value << c.packing.ny
     << YAML::Key << "nz" << YAML::Value << c.packing.nz;
@@ -374,6 +401,7 @@ std::string resolved_case_yaml(const CaseConfig& c) {
     e << YAML::Key << "size" << YAML::Value << YAML::Flow << YAML::BeginSeq << c.packing.size.x << c.packing.size.y
       << c.packing.size.z << YAML::EndSeq;
     e << YAML::Key << "solid_fraction" << YAML::Value << c.packing.solid_fraction;
+  }
   }
   e << YAML::EndMap;
   const auto& m = c.material;
