@@ -183,7 +183,7 @@ Assembly run_genesis(const GenesisConfig& c, GenesisReport* rep_out) {
   const double rmean_f = std::pow(mean_measure / (two ? kPi : 4.0 / 3.0 * kPi), 1.0 / nd);
   const double ov_target = 2 * c.isotropic_stress / c.modulus * rmean_f;
   const double ftol = std::max(0.1 * ov_target, 1e-9 * rmean_f);
-  const int max_it = 4000;
+  const int max_it = 2000;
   auto stress = [&] {
     rx.refresh_pairs();
     return overlap_stress(p, rx.pairs(), c.modulus, vol);
@@ -194,7 +194,8 @@ Assembly run_genesis(const GenesisConfig& c, GenesisReport* rep_out) {
   rep.relax_iterations += rx.relax(ftol, max_it);
   const double target = c.isotropic_stress, tol = c.stress_tolerance;
   auto servo = [&] {
-    double s_lo = 0, s_hi = 0, p_lo = 0, p_hi = 0, sig = 0;
+    double s_lo = 0, s_hi = 0, p_lo = 0, p_hi = 0, sig = 0, step = 0.01;
+    int last_it = 0;
     for (int st = 0; st < 200; ++st) {
       sig = stress();
       ++rep.expansion_steps;
@@ -208,7 +209,10 @@ Assembly run_genesis(const GenesisConfig& c, GenesisReport* rep_out) {
       }
       double s_new;
       if (s_hi == 0) {
-        s_new = scale * 1.01;
+        // Approaching jamming the relaxation slows down (and the stress
+        // starts to rise): smaller steps, so as not to overshoot far.
+        if (last_it > 1000 || sig > 0.05 * target) step = std::max(0.3 * step, 2e-4);
+        s_new = scale * (1 + step);
       } else if (s_lo == 0) {
         s_new = scale * 0.995;
       } else {
@@ -217,7 +221,9 @@ Assembly run_genesis(const GenesisConfig& c, GenesisReport* rep_out) {
         s_new = std::clamp(s_new, s_lo + 0.1 * (s_hi - s_lo), s_hi - 0.1 * (s_hi - s_lo));
       }
       set_scale(s_new);
-      rep.relax_iterations += rx.relax(ftol, max_it);
+      const int itn = rx.relax(ftol, max_it);
+      last_it = itn;
+      rep.relax_iterations += itn;
     }
     return sig;
   };
@@ -277,7 +283,8 @@ Assembly run_genesis(const GenesisConfig& c, GenesisReport* rep_out) {
       rep.floaters_grown += grown;
       ++rep.floater_rounds;
       rx.radii_changed();
-      rep.relax_iterations += rx.relax(ftol, 300);
+      const int itf = rx.relax(ftol, 300);
+      rep.relax_iterations += itf;
       if (round < 1) rep.stress_reached = servo();
     }
   }

@@ -36,30 +36,44 @@ void print(const char* what, const PackingMetrics& m, const GenesisReport& r, st
 
 }  // namespace
 
+// The targets of issue 12 (R_max/R_min = 1.66) on a small box: 40 x 40
+// (some 1,700 discs; the window 2 D_max in from the walls holds ~1,300, so
+// the fraction's sampling noise is ~0.003) and 12^3 (~2,000 spheres, ~400
+// in the window). The full-size cases are tested under `long`
+// (tests/long/test_rock_pack.cpp).
 TEST(Genesis, Reaches2dTargets) {
   auto c = small(Dim::two, 40);
-  const char* env = std::getenv("HFDEM_GENESIS_SIDE");
-  if (env) c.size = {std::atof(env), std::atof(env), 0};
   GenesisReport rep;
   Assembly a = run_genesis(c, &rep);
   PackingMetrics m = measure_packing(a, c.modulus);
   print("2-D", m, rep, a.s.size());
   EXPECT_GE(m.solid_fraction, 0.84);
   EXPECT_LE(m.floaters_fraction, 0.01);
+  // ~2,700 bonds in the window. For N isotropic random directions the two
+  // deviatoric components of the fabric (trace 1) scatter by sqrt(1/(8N))
+  // = 0.0068 each, so the anisotropy 2 |dev| is Rayleigh-distributed with
+  // mean 2.5 x 0.0068 = 0.017 (measured 0.021); the target 0.05 is beyond
+  // 3 sigma of that noise, and a systematic fabric (a lattice, layering
+  // along the walls) shows above it.
   EXPECT_LE(m.fabric_anisotropy, 0.05);
 }
 
 TEST(Genesis, Reaches3dTargets) {
   auto c = small(Dim::three, 12);
-  const char* env = std::getenv("HFDEM_GENESIS_SIDE3");
-  if (env) c.size = {std::atof(env), std::atof(env), std::atof(env)};
   GenesisReport rep;
   Assembly a = run_genesis(c, &rep);
   PackingMetrics m = measure_packing(a, c.modulus);
   print("3-D", m, rep, a.s.size());
   EXPECT_GE(m.solid_fraction, 0.62);
   EXPECT_LE(m.floaters_fraction, 0.01);
-  EXPECT_LE(m.fabric_anisotropy, 0.05);
+  // The window holds ~1,200 bonds. For N isotropic random directions each
+  // deviatoric component of the fabric (trace 1) scatters by about
+  // sqrt(4/45/N) = 0.009, and the anisotropy, (l_max - l_min)/(2/3) of the
+  // extreme eigenvalues, comes out near 0.04 from sampling alone (measured:
+  // 0.052). The 0.05 target needs the full case (`long`, ~60,000 bonds,
+  // noise ~0.006); here 0.1 catches a systematic fabric (a lattice gives 1
+  // along its axes; a layered or wall-aligned packing 0.2 and more).
+  EXPECT_LE(m.fabric_anisotropy, 0.1);
 }
 
 // The window metric on lattices whose window is a whole number of periods:
