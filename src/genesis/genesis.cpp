@@ -109,7 +109,7 @@ class Relaxer {
   std::vector<Vec3> f_, v_;
   int ndim_ = 2;
   bool rebuild_ = true;
-  double dt0_ = 0.05, dtmax_ = 0.3;
+  double dt0_ = 0.1, dtmax_ = 0.45;
 };
 
 // Isotropic stress of the contact overlaps over the box volume:
@@ -200,6 +200,16 @@ Assembly run_genesis(const GenesisConfig& c, GenesisReport* rep_out) {
       sig = stress();
       ++rep.expansion_steps;
       if (std::abs(sig / target - 1) <= tol) break;
+      // A small packing's stress jumps at jamming: once the bracket is
+      // closed to 1e-6 of the scale, the jammed side is taken.
+      if (s_lo > 0 && s_hi > 0 && s_hi - s_lo < 1e-6 * s_hi) {
+        if (sig < target) {
+          set_scale(s_hi);
+          rep.relax_iterations += rx.relax(ftol, max_it);
+          sig = stress();
+        }
+        break;
+      }
       if (sig < target) {
         s_lo = scale;
         p_lo = sig;
