@@ -127,7 +127,7 @@ double overlap_stress(const Particles& p, const PairIndex& pairs, double modulus
 
 }  // namespace
 
-Assembly run_genesis(const GenesisConfig& c, GenesisReport* rep_out) {
+BondedAssembly run_genesis(const GenesisConfig& c, GenesisReport* rep_out) {
   const auto t0 = std::chrono::steady_clock::now();
   GenesisReport rep;
   const bool two = c.dim == Dim::two;
@@ -305,7 +305,7 @@ Assembly run_genesis(const GenesisConfig& c, GenesisReport* rep_out) {
   std::vector<Sphere> s(n);
   for (std::size_t k = 0; k < n; ++k) s[k] = {p.x[k], p.radius[k]};
   sort_by_cell(s, 2 * rmax);
-  Assembly a;
+  BondedAssembly a;
   a.dim = c.dim;
   a.lo = lo;
   a.hi = hi;

@@ -11,8 +11,10 @@
 //     rigid), until the isotropic stress of the contacts (linear contact
 //     law K_n of contact/micro_params) reaches the target sigma_0;
 //   3 floater elimination: a particle with fewer than 3 (2-D) or 4 (3-D)
-//     contacts is grown until it touches that many neighbours, then relaxed;
-//     repeated until none is left (or `floater_rounds` rounds);
+//     contacts (a wall counts) is grown until it touches that many
+//     neighbours, then relaxed; after the first round the servo of step 2
+//     runs once more, later rounds only grow and relax; repeated until none
+//     is left (or `floater_rounds` rounds);
 //   4 bonds at every contact and near-contact: gap < bond_gap * min(R_i, R_j);
 //     the reference length of each bond is the centre distance at install;
 //   5 the locked-in isotropic stress (of the contact overlaps) is reported
@@ -52,7 +54,7 @@ struct GenesisConfig {
 // A bonded assembly: particles in memory order (ids 0..N-1 in the order of
 // the cells, see sort_by_cell) and bonds (index pairs i < j) with their
 // reference length (the centre distance at install).
-struct Assembly {
+struct BondedAssembly {
   Dim dim = Dim::two;
   Vec3 lo{}, hi{};                  // the box of walls
   std::vector<std::int64_t> id;
@@ -71,7 +73,7 @@ struct GenesisReport {
   double seconds = 0;               // wall time of the genesis
 };
 
-Assembly run_genesis(const GenesisConfig& c, GenesisReport* rep = nullptr);
+BondedAssembly run_genesis(const GenesisConfig& c, GenesisReport* rep = nullptr);
 
 // Metrics of a packing in the interior window [lo + margin, hi - margin]
 // (margin = 2 D_max by default): each particle weighted by the share of its
@@ -88,7 +90,7 @@ struct PackingMetrics {
   double r_min = 0, r_max = 0;      // [length]
 };
 
-PackingMetrics measure_packing(const Assembly& a, double modulus, double margin = -1);
+PackingMetrics measure_packing(const BondedAssembly& a, double modulus, double margin = -1);
 
 // Older random packing (`packing: random`): radius growth with overlap
 // relaxation, then every particle shrunk by half its largest overlap.

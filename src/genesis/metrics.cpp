@@ -76,7 +76,7 @@ std::array<double, 2> sym3_extremes(const std::array<double, 6>& a) {  // xx yy 
 
 }  // namespace
 
-PackingMetrics measure_packing(const Assembly& a, double modulus, double margin) {
+PackingMetrics measure_packing(const BondedAssembly& a, double modulus, double margin) {
   PackingMetrics m;
   const bool two = a.dim == Dim::two;
   const std::size_t n = a.s.size();

@@ -67,7 +67,7 @@ class LineReader {
 
 }  // namespace
 
-void write_assembly(const std::string& path, const Assembly& a) {
+void write_assembly(const std::string& path, const BondedAssembly& a) {
   std::ostringstream o;
   o << "hfdem-assembly 1\n# numbers are C99 hex floats (%a); docs/case-file.md, \"Assembly file\"\n";
   o << "dim " << (a.dim == Dim::two ? 2 : 3) << "\n";
@@ -84,9 +84,9 @@ void write_assembly(const std::string& path, const Assembly& a) {
   write_file_atomic(path, o.str());
 }
 
-Assembly read_assembly(const std::string& path) {
+BondedAssembly read_assembly(const std::string& path) {
   LineReader in(path);
-  Assembly a;
+  BondedAssembly a;
   auto w = in.next("the header");
   if (w.size() != 2 || w[0] != "hfdem-assembly" || w[1] != "1") in.fail("expected the header 'hfdem-assembly 1'");
   w = in.next("'dim'");
@@ -134,12 +134,12 @@ Assembly read_assembly(const std::string& path) {
   return a;
 }
 
-Assembly read_assembly_for_case(const CaseNode& n, const std::string& key, Dim expected, std::string* resolved) {
+BondedAssembly read_assembly_for_case(const CaseNode& n, const std::string& key, Dim expected, std::string* resolved) {
   std::filesystem::path f = n.string(key);
   const std::string case_file = n.mark().file;
   if (f.is_relative() && !case_file.empty()) f = std::filesystem::path(case_file).parent_path() / f;
   if (resolved) *resolved = std::filesystem::absolute(f).lexically_normal().string();
-  Assembly a;
+  BondedAssembly a;
   try {
     a = read_assembly(f.string());
   } catch (const InputError& e) {
@@ -151,7 +151,7 @@ Assembly read_assembly_for_case(const CaseNode& n, const std::string& key, Dim e
   return a;
 }
 
-void write_assembly_vtu(const std::string& path, const Assembly& a) {
+void write_assembly_vtu(const std::string& path, const BondedAssembly& a) {
   std::ostringstream o;
   o.precision(17);
   const std::size_t n = a.s.size(), m = a.bi.size();

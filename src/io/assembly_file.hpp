@@ -22,13 +22,13 @@
 
 namespace hfdem {
 
-void write_assembly(const std::string& path, const Assembly& a);
+void write_assembly(const std::string& path, const BondedAssembly& a);
 // Throws InputError(key "", mark {path, line}) on any defect.
-Assembly read_assembly(const std::string& path);
+BondedAssembly read_assembly(const std::string& path);
 // The file named by key of n (relative to the case file's folder): a
 // defect is an InputError naming n's key path and line, and the file's line.
 // `resolved` receives the absolute path of the file read.
-Assembly read_assembly_for_case(const CaseNode& n, const std::string& key, Dim expected, std::string* resolved = nullptr);
-void write_assembly_vtu(const std::string& path, const Assembly& a);
+BondedAssembly read_assembly_for_case(const CaseNode& n, const std::string& key, Dim expected, std::string* resolved = nullptr);
+void write_assembly_vtu(const std::string& path, const BondedAssembly& a);
 
 }  // namespace hfdem

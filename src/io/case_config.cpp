@@ -85,7 +85,7 @@ void parse_particles(const CaseNode& n, CaseConfig& c) {
     for (const char* k : {"packing", "radius", "radius_range", "size", "shape", "hole"})
       if (n.has(k)) n.fail_key(k, "a packing read 'from:' a file takes no other particle keys");
     pk.type = "file";
-    pk.assembly = std::make_shared<const Assembly>(read_assembly_for_case(n, "from", c.dim, &pk.from));
+    pk.assembly = std::make_shared<const BondedAssembly>(read_assembly_for_case(n, "from", c.dim, &pk.from));
     return;
   }
   pk.type = n.choice_or("packing", {"hex", "fcc", "random", "genesis"}, c.dim == Dim::two ? "hex" : "fcc");
@@ -112,7 +112,7 @@ void parse_particles(const CaseNode& n, CaseConfig& c) {
     if (pk.size.x < dmax || pk.size.y < dmax || (c.dim == Dim::three && pk.size.z < dmax))
       n.fail_key("size", "each side must hold the largest particle (2 x radius x radius_range high = " +
                              count_text(dmax) + ")");
-    // The count random_dense will place (particles/packing.cpp).
+    // The count random_dense will place (genesis/random_dense.cpp).
     const double rmean = 0.5 * pk.radius * (pk.radius_factor[0] + pk.radius_factor[1]);
     const bool two = c.dim == Dim::two;
     const double vol = pk.size.x * pk.size.y * (two ? 1.0 : pk.size.z);

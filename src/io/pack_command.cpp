@@ -59,7 +59,7 @@ int run_pack_command(const std::string& case_path, const std::string& out_dir, b
   RunFolder folder = RunFolder::create(out_dir, force);
   const GenesisConfig g = genesis_config(c);
   GenesisReport rep;
-  const Assembly a = run_genesis(g, &rep);
+  const BondedAssembly a = run_genesis(g, &rep);
   const PackingMetrics m = measure_packing(a, g.modulus);
   write_assembly(out_dir + "/assembly.hfa", a);
   write_assembly_vtu(out_dir + "/assembly.vtu", a);

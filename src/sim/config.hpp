@@ -38,7 +38,7 @@ struct PackingConfig {
   bool relax_locked_in = false;
   // from: FILE, an assembly written by `hfdem pack` (io/assembly_file).
   std::string from;
-  std::shared_ptr<const Assembly> assembly;
+  std::shared_ptr<const BondedAssembly> assembly;
 };
 
 struct BondConfig {

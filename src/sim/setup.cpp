@@ -86,7 +86,7 @@ void add_bond(Simulation& sim, const BondConfig& bc, double contact_modulus, Rng
 
 // The bonds of an assembly (genesis or file): its pairs and reference lengths.
 std::size_t form_listed_bonds(Simulation& sim, const BondConfig& bc, double contact_modulus, Rng& rng,
-                              const Assembly& a) {
+                              const BondedAssembly& a) {
   if (!bc.enabled) return 0;
   for (std::size_t b = 0; b < a.bi.size(); ++b) add_bond(sim, bc, contact_modulus, rng, a.bi[b], a.bj[b], a.length[b]);
   return a.bi.size();
@@ -177,10 +177,10 @@ SetupReport build_simulation(const CaseConfig& case_in, Simulation& sim, const A
   p.dim = c.dim;
   const auto& mat = c.material;
   // Genesis and file packings carry their own bonds (and ids).
-  std::shared_ptr<const Assembly> assembly = c.packing.assembly;
+  std::shared_ptr<const BondedAssembly> assembly = c.packing.assembly;
   if (c.packing.type == "genesis") {
     GenesisReport gr;
-    assembly = std::make_shared<const Assembly>(run_genesis(genesis_config(c), &gr));
+    assembly = std::make_shared<const BondedAssembly>(run_genesis(genesis_config(c), &gr));
     rep.genesis_seconds = gr.seconds;
   }
   if (assembly) {

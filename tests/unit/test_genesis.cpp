@@ -44,7 +44,7 @@ void print(const char* what, const PackingMetrics& m, const GenesisReport& r, st
 TEST(Genesis, Reaches2dTargets) {
   auto c = small(Dim::two, 40);
   GenesisReport rep;
-  Assembly a = run_genesis(c, &rep);
+  BondedAssembly a = run_genesis(c, &rep);
   PackingMetrics m = measure_packing(a, c.modulus);
   print("2-D", m, rep, a.s.size());
   EXPECT_GE(m.solid_fraction, 0.84);
@@ -61,7 +61,7 @@ TEST(Genesis, Reaches2dTargets) {
 TEST(Genesis, Reaches3dTargets) {
   auto c = small(Dim::three, 12);
   GenesisReport rep;
-  Assembly a = run_genesis(c, &rep);
+  BondedAssembly a = run_genesis(c, &rep);
   PackingMetrics m = measure_packing(a, c.modulus);
   print("3-D", m, rep, a.s.size());
   EXPECT_GE(m.solid_fraction, 0.62);
@@ -86,7 +86,7 @@ TEST(Genesis, Reaches3dTargets) {
 // 2e-15): 1e-12. The quadrature itself is tested on single spheres below.
 TEST(Genesis, WindowMetricIsExactOnLatticePeriods) {
   const double R = 0.5, h = std::sqrt(3.0) * R;
-  Assembly a;
+  BondedAssembly a;
   a.dim = Dim::two;
   a.s = hex_lattice(40, 50, R);
   a.hi = {41 * 2 * R, 46 * h + 2 * R, 0};
@@ -99,7 +99,7 @@ TEST(Genesis, WindowMetricIsExactOnLatticePeriods) {
   EXPECT_EQ(pm.coordination_number, 0);  // no bonds listed
   EXPECT_EQ(pm.floaters_fraction, 1);
 
-  Assembly b;
+  BondedAssembly b;
   b.dim = Dim::three;
   b.s = fcc_lattice(24, 24, 24, R);
   for (std::size_t k = 0; k < b.s.size(); ++k) b.id.push_back(static_cast<std::int64_t>(k));
@@ -121,7 +121,7 @@ TEST(Genesis, SphereWindowVolumeMatchesCaps) {
   const double R = 0.5, V = 4.0 / 3.0 * std::numbers::pi * R * R * R;
   double worst = 0;
   for (double a : {0.0, 0.1, 0.2, 0.3, 0.45}) {
-    Assembly s;
+    BondedAssembly s;
     s.dim = Dim::three;
     s.hi = {4, 4, 4};
     s.s = {{{a, 2, 2}, R}};
@@ -130,7 +130,7 @@ TEST(Genesis, SphereWindowVolumeMatchesCaps) {
     const double got = measure_packing(s, 1.0, 0.0).solid_fraction * 64;
     worst = std::max(worst, std::abs(got - inside) / V);
   }
-  Assembly e;
+  BondedAssembly e;
   e.dim = Dim::three;
   e.hi = {4, 4, 4};
   e.s = {{{0, 0, 2}, R}, {{4, 4, 4}, R}};
@@ -145,7 +145,7 @@ TEST(Genesis, SphereWindowVolumeMatchesCaps) {
 // locked-in stress of a chain compressed by overlap ov is the closed form
 // K_n ov L / (D V) summed over the bonds.
 TEST(Genesis, FabricAndStressClosedForms) {
-  Assembly a;
+  BondedAssembly a;
   a.dim = Dim::two;
   const double R = 0.5, ov = 1e-3;
   for (int k = 0; k < 20; ++k) {
@@ -163,7 +163,7 @@ TEST(Genesis, FabricAndStressClosedForms) {
   // K_n = 2 R E / (2 R / E) = E = 1 in 2-D (contact/micro_params).
   EXPECT_NEAR(m.locked_in_stress, 19 * 1.0 * ov * (2 * R - ov) / (2 * 200.0), 1e-15);
 
-  Assembly h;
+  BondedAssembly h;
   h.dim = Dim::two;
   h.s = hex_lattice(30, 30, R);
   for (std::size_t k = 0; k < h.s.size(); ++k) h.id.push_back(static_cast<std::int64_t>(k));
@@ -184,7 +184,7 @@ TEST(Genesis, FabricAndStressClosedForms) {
 // Same seed, same assembly, bit for bit; another seed, another assembly.
 TEST(Genesis, SameSeedSameAssembly) {
   auto c = small(Dim::two, 16);
-  Assembly a = run_genesis(c), b = run_genesis(c);
+  BondedAssembly a = run_genesis(c), b = run_genesis(c);
   ASSERT_EQ(a.s.size(), b.s.size());
   ASSERT_EQ(a.bi, b.bi);
   for (std::size_t k = 0; k < a.s.size(); ++k) {
@@ -194,7 +194,7 @@ TEST(Genesis, SameSeedSameAssembly) {
   }
   EXPECT_EQ(a.length, b.length);
   c.seed = 8;
-  Assembly d = run_genesis(c);
+  BondedAssembly d = run_genesis(c);
   EXPECT_TRUE(d.s.size() != a.s.size() || d.s[0].x.x != a.s[0].x.x);
 }
 
@@ -202,9 +202,9 @@ TEST(Genesis, SameSeedSameAssembly) {
 // the assembly is zero) and keeps the bonds.
 TEST(Genesis, RelaxRemovesLockedInStress) {
   auto c = small(Dim::two, 16);
-  Assembly a = run_genesis(c);
+  BondedAssembly a = run_genesis(c);
   c.relax_locked_in = true;
-  Assembly b = run_genesis(c);
+  BondedAssembly b = run_genesis(c);
   EXPECT_EQ(a.bi, b.bi);
   PackingMetrics ma = measure_packing(a, 1.0, 0.0), mb = measure_packing(b, 1.0, 0.0);
   EXPECT_GT(ma.locked_in_stress, 0.3 * c.isotropic_stress);
@@ -219,7 +219,7 @@ TEST(Genesis, NoFloatersLeft) {
   auto c = small(Dim::two, 16);
   c.bond_gap = 1e-4;  // tighter: more floaters to eliminate
   GenesisReport rep;
-  Assembly a = run_genesis(c, &rep);
+  BondedAssembly a = run_genesis(c, &rep);
   PackingMetrics m = measure_packing(a, 1.0);
   EXPECT_GT(rep.floaters_grown, 0u);  // there were floaters to grow
   EXPECT_LE(m.floaters_fraction, 0.01);
