@@ -15,6 +15,7 @@
 #include "core/error.hpp"
 #include "api/flow_run.hpp"
 #include "io/flow_case.hpp"
+#include "api/pack_command.hpp"
 #include "io/run_folder.hpp"
 
 using namespace hfdem;
@@ -27,6 +28,23 @@ int cmd_plot(const std::string& dir) {
   int rc = std::system(cmd.c_str());
   return rc == 0 ? 0 : 1;
 }
+
+// `hfdem pack CASE.yaml [--out DIR] [--force]` (api/pack_command).
+struct PackCommand {
+  std::string case_path, out_dir;
+  bool force = false;
+  CLI::App* sub = nullptr;
+  void add(CLI::App& app) {
+    sub = app.add_subcommand("pack", "genesis: a dense random bonded assembly of the case's particles (packing: genesis)");
+    sub->add_option("case", case_path, "case file (YAML)")->required();
+    sub->add_option("--out", out_dir, "output folder (default: runs/<case name>_pack)");
+    sub->add_flag("--force", force, "replace an existing folder of hfdem's");
+  }
+  int run() {
+    if (out_dir.empty()) out_dir = "runs/" + std::filesystem::path(case_path).stem().string() + "_pack";
+    return run_pack_command(case_path, out_dir, force);
+  }
+};
 
 }  // namespace
 
@@ -77,6 +95,9 @@ int main(int argc, char** argv) {
   bench_flow->add_flag("--stochastic", stochastic, "a stochastic network instead of a regular grid");
   bench_flow->add_option("--repeats", repeats, "warm solves per size")->check(CLI::PositiveNumber);
 
+  PackCommand pack;
+  pack.add(app);
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -89,6 +110,7 @@ int main(int argc, char** argv) {
       return run_command(case_path, out_dir, force, quiet, restart);
     }
     if (*check) return check_command(case_path);
+    if (*pack.sub) return pack.run();
     if (*flow) {
       if (out_dir.empty()) out_dir = "runs/" + std::filesystem::path(case_path).stem().string();
       RunFolder folder;  // made after the case's checks, locked while the flow runs

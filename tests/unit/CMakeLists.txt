@@ -4,3 +4,4 @@ hfdem_test(test_orientation unit hfdem_lib test_orientation.cpp)
 hfdem_test(test_si_format unit hfdem_base test_si_format.cpp)
 # The console of a run (api/progress).
 hfdem_test(test_console unit hfdem_api test_console.cpp)
+hfdem_test(test_genesis unit hfdem_lib test_genesis.cpp)
