@@ -248,6 +248,9 @@ lattice_flow:
               "%.5e (%+.4f)\n", sigma, sigma_exact, sigma / sigma_exact - 1, f.well_rate(0), rw, R, q_thiem,
               f.well_rate(0) / q_thiem - 1);
   EXPECT_NEAR(sigma / sigma_exact, 1.0, 0.01);
+  // The bound the argument gives: O((L / r)^2) < 0.5 % at r >= 15 L
+  // (measured +0.08 %).
+  EXPECT_NEAR(sigma / sigma_exact, 1.0, 0.005);
 }
 
 // The lattice of a hex (2-D) or fcc (3-D) packing with perturbed radii
