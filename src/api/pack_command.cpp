@@ -8,24 +8,11 @@
 #include "io/assembly_file.hpp"
 #include "io/case_config.hpp"
 #include "io/run_folder.hpp"
+#include "io/run_output.hpp"
 #include "io/vtk.hpp"
 #include "sim/setup.hpp"
 
 namespace hfdem {
-
-nlohmann::json packing_json(const PackingMetrics& m) {
-  nlohmann::json j;
-  j["solid_fraction"] = m.solid_fraction;
-  j["coordination_number"] = m.coordination_number;
-  j["floaters_fraction"] = m.floaters_fraction;
-  j["fabric_anisotropy"] = m.fabric_anisotropy;
-  j["locked_in_stress"] = m.locked_in_stress;
-  j["window_margin"] = m.margin;
-  j["window_particles"] = m.window_particles;
-  j["radius_min"] = m.r_min;
-  j["radius_max"] = m.r_max;
-  return j;
-}
 
 namespace {
 

@@ -11,8 +11,6 @@
 
 namespace hfdem {
 
-// The `packing` block of summary.json.
-nlohmann::json packing_json(const PackingMetrics& m);
 // Returns the exit status (0); throws InputError on a bad case.
 int run_pack_command(const std::string& case_path, const std::string& out_dir, bool force);
 

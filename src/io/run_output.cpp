@@ -273,6 +273,20 @@ void RunWriter::snapshot(const Simulation& sim) {
   }
 }
 
+nlohmann::json packing_json(const PackingMetrics& m) {
+  nlohmann::json j;
+  j["solid_fraction"] = m.solid_fraction;
+  j["coordination_number"] = m.coordination_number;
+  j["floaters_fraction"] = m.floaters_fraction;
+  j["fabric_anisotropy"] = m.fabric_anisotropy;
+  j["locked_in_stress"] = m.locked_in_stress;
+  j["window_margin"] = m.margin;
+  j["window_particles"] = m.window_particles;
+  j["radius_min"] = m.r_min;
+  j["radius_max"] = m.r_max;
+  return j;
+}
+
 void RunWriter::finish(const Simulation& sim, const RunSummary& s, const SetupReport& setup) {
   nlohmann::json j;
   j["case"] = case_.name;
@@ -311,6 +325,7 @@ void RunWriter::finish(const Simulation& sim, const RunSummary& s, const SetupRe
   for (const auto& r : s.results) res[r.name] = r.value;
   if (!s.results.empty()) j["results"] = res;
   j["warnings"] = setup.warnings;
+  if (setup.packing) j["packing"] = packing_json(*setup.packing);
   j["bonds_cut_by_fractures"] = setup.bonds_cut;
   if (lattice_) {
     nlohmann::json f;

@@ -20,7 +20,15 @@
 #include "io/vtk.hpp"
 #include "sim/runner.hpp"
 
+#include <nlohmann/json.hpp>
+
+#include "genesis/genesis.hpp"
+
 namespace hfdem {
+
+// The `packing` block of summary.json (`hfdem pack`, and runs of genesis or
+// `from:` packings).
+nlohmann::json packing_json(const PackingMetrics& m);
 
 // Unit label of a dimension in a unit system ("Pa", or "E" in normalised units).
 std::string unit_label(const Dimension& d, const std::string& system);

@@ -184,6 +184,7 @@ SetupReport build_simulation(const CaseConfig& case_in, Simulation& sim, const A
     rep.genesis_seconds = gr.seconds;
   }
   if (assembly) {
+    rep.packing = measure_packing(*assembly, mat.modulus);
     for (std::size_t k = 0; k < assembly->s.size(); ++k) {
       double E = mat.modulus * draw(rng, mat.modulus_factor);
       p.add(assembly->id[k], assembly->s[k].x, assembly->s[k].r, mat.density, E, mat.friction);

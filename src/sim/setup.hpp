@@ -2,6 +2,7 @@
 // Builds a Simulation from a CaseConfig: packing, perturbed properties,
 // bonds between particles closer than the gap tolerance, walls, time step.
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -20,6 +21,9 @@ struct SetupReport {
   std::int64_t consolidation_steps = 0;
   double solid_fraction = 0;  // achieved, for random packings
   double genesis_seconds = 0; // packing: genesis
+  // Genesis and file (`from:`) packings: the metrics of the assembly as
+  // made, before any fracture cuts bonds (genesis/genesis.hpp).
+  std::optional<PackingMetrics> packing;
   std::vector<std::string> warnings;
 };
 

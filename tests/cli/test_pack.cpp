@@ -94,6 +94,13 @@ TEST(Pack, FromFileRoundTripsAndRuns) {
   auto j = nlohmann::json::parse(slurp(dir / "run" / "summary.json"));
   EXPECT_EQ(j.at("particles").get<std::size_t>(), a.s.size());
   EXPECT_EQ(j.at("bonds_total").get<std::size_t>(), a.bi.size());
+  // The run reports the metrics of the assembly it read: the same numbers
+  // `hfdem pack` wrote (same assembly, same window, same modulus).
+  auto p = nlohmann::json::parse(slurp(dir / "a" / "summary.json"));
+  ASSERT_TRUE(j.contains("packing"));
+  for (const char* k : {"solid_fraction", "coordination_number", "floaters_fraction", "fabric_anisotropy",
+                        "locked_in_stress"})
+    EXPECT_EQ(j["packing"].at(k).get<double>(), p["packing"].at(k).get<double>()) << k;
 }
 
 // Bad input: exit 2, the key path and the case line; for a defect in the
