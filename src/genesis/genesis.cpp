@@ -167,10 +167,22 @@ BondedAssembly run_genesis(const GenesisConfig& c, GenesisReport* rep_out) {
   // Start at 80 % of the guessed final fraction: centres uniform in the box
   // (overlaps allowed; the first relaxation removes them).
   double scale = std::pow(0.8 * phi_guess * vol / solid, 1.0 / nd);
-  for (std::size_t k = 0; k < n; ++k) {
-    const double r = rf[k] * scale;
-    Vec3 x{rng.uniform(lo.x + r, hi.x - r), rng.uniform(lo.y + r, hi.y - r), two ? 0.0 : rng.uniform(lo.z + r, hi.z - r)};
-    p.add(static_cast<std::int64_t>(k), x, r, 1.0, 1.0, 0.0);
+  {
+    // Sorted by cell before the relaxation (deterministic): neighbours then
+    // lie close in memory, which makes the force loop about cache-bound
+    // rather than latency-bound at large N (docs/performance.md).
+    std::vector<Sphere> start(n);
+    for (std::size_t k = 0; k < n; ++k) {
+      const double r = rf[k] * scale;
+      start[k] = {Vec3{rng.uniform(lo.x + r, hi.x - r), rng.uniform(lo.y + r, hi.y - r),
+                       two ? 0.0 : rng.uniform(lo.z + r, hi.z - r)},
+                  rf[k]};
+    }
+    sort_by_cell(start, 2 * rmax);
+    for (std::size_t k = 0; k < n; ++k) {
+      rf[k] = start[k].r;
+      p.add(static_cast<std::int64_t>(k), start[k].x, rf[k] * scale, 1.0, 1.0, 0.0);
+    }
   }
   Relaxer rx(p, lo, hi, 0.3 * rmin);
   auto set_scale = [&](double s) {
