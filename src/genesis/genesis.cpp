@@ -191,10 +191,17 @@ BondedAssembly run_genesis(const GenesisConfig& c, GenesisReport* rep_out) {
     rx.radii_changed();
   };
   // The mean overlap that gives sigma_0 (about 2 sigma_0/E R in 2-D and
-  // 3-D, see docs/case-file.md): the relaxation resolves forces well below it.
+  // 3-D, see docs/case-file.md): the relaxation resolves forces below it.
   const double rmean_f = std::pow(mean_measure / (two ? kPi : 4.0 / 3.0 * kPi), 1.0 / nd);
   const double ov_target = 2 * c.isotropic_stress / c.modulus * rmean_f;
-  const double ftol = std::max(0.1 * ov_target, 1e-9 * rmean_f);
+  // The force tolerance: 0.3 of the target overlap. A residual force f
+  // leaves overlaps of about f, so the stress read after a stage is off by
+  // up to ~0.3 sigma_0 while the packing is loose; the servo's own band is
+  // 25 %, and the stages near sigma_0 are dominated by the contact network.
+  // 0.1 (the first version) cost 2.6 x the iterations (29,046 against
+  // 11,055 at 10^4 discs) for the same solid fraction (0.8433 against
+  // 0.8429); 1.0 lost 0.002 in solid fraction (0.8413), too close to 0.84.
+  const double ftol = std::max(0.3 * ov_target, 1e-9 * rmean_f);
   const int max_it = 2000;
   auto stress = [&] {
     rx.refresh_pairs();
@@ -206,7 +213,7 @@ BondedAssembly run_genesis(const GenesisConfig& c, GenesisReport* rep_out) {
   rep.relax_iterations += rx.relax(ftol, max_it);
   const double target = c.isotropic_stress, tol = c.stress_tolerance;
   auto servo = [&] {
-    double s_lo = 0, s_hi = 0, p_lo = 0, p_hi = 0, sig = 0, step = 0.01;
+    double s_lo = 0, s_hi = 0, p_lo = 0, p_hi = 0, sig = 0, step = 0.01, s_prev = 0, p_prev = 0;
     int last_it = 0;
     for (int st = 0; st < 200; ++st) {
       sig = stress();
@@ -235,6 +242,16 @@ BondedAssembly run_genesis(const GenesisConfig& c, GenesisReport* rep_out) {
         // starts to rise): smaller steps, so as not to overshoot far.
         if (last_it > 1000 || sig > 0.05 * target) step = std::max(0.3 * step, 2e-4);
         s_new = scale * (1 + step);
+        // Once the stress rises steadily below sigma_0 (large N jams
+        // gradually), the secant of the last two stages aims at sigma_0,
+        // at most 10 minimum steps at a time; an overshoot closes the
+        // bracket, handled below.
+        if (s_prev > 0 && sig > 0.05 * target && sig > p_prev) {
+          const double ds = (target - sig) * (scale - s_prev) / (sig - p_prev);
+          s_new = scale + std::clamp(ds, 2e-4 * scale, 2e-3 * scale);
+        }
+        s_prev = scale;
+        p_prev = sig;
       } else if (s_lo == 0) {
         s_new = scale * 0.995;
       } else {
