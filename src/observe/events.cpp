@@ -299,12 +299,18 @@ void EventCatalogue::after_step(const Simulation& sim) {
     seen_ = end;
   }
   if (open_.empty()) return;
-  std::vector<Open> keep;
-  for (auto& e : open_) {
-    if (sim.time > e.t_close) close(sim, e);
-    else keep.push_back(std::move(e));
+  // Close the events whose window has passed and compact the rest in place,
+  // in order (no allocation in the time step).
+  std::size_t w = 0;
+  for (std::size_t r = 0; r < open_.size(); ++r) {
+    if (sim.time > open_[r].t_close) {
+      close(sim, open_[r]);
+    } else {
+      if (w != r) open_[w] = std::move(open_[r]);
+      ++w;
+    }
   }
-  open_ = std::move(keep);
+  open_.erase(open_.begin() + static_cast<std::ptrdiff_t>(w), open_.end());
 }
 
 void EventCatalogue::finish(const Simulation& sim) {
